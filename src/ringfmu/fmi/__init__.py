@@ -1,0 +1,1 @@
+"""FMI layer: slave base, unit interfaces, modelDescription generation and FMU build."""

@@ -1,0 +1,263 @@
+"""The slave base: a unit declares its variables once and implements three hooks.
+
+``RingSlave`` sits on pythonfmu's ``Fmi2Slave`` and adds what the FMI standard asks
+of a real unit and pythonfmu leaves out:
+
+* every value set is checked against its declaration (type, finite, range, phase of
+  the FMI state machine); a bad value raises :class:`FmiError`, is logged with the
+  variable's name, value and valid range, and is not applied;
+* the full internal state (not only the registered variables) is captured by
+  get/set FMU state and serialised with pickle;
+* outputs that feed inputs through directly are recomputed when an input changes.
+
+Hooks for a unit: ``check_parameters()`` (cross-parameter checks, returns problems),
+``setup()`` (build the physics objects from parameters), ``step(t, h)`` (advance the
+internal state; must not change it when it raises) and ``compute_outputs()``.
+"""
+from __future__ import annotations
+
+import copy
+import functools
+import pickle
+import traceback
+
+from pythonfmu.enums import Fmi2Causality, Fmi2Status, Fmi2Variability
+from pythonfmu.fmi2slave import Fmi2Slave
+from pythonfmu.variables import Boolean, Integer, Real, String
+
+from .interface import FmiError, Var
+
+_PYTHONFMU_TYPES = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
+
+# FMI 2.0 co-simulation states this base distinguishes
+INSTANTIATED, INITIALIZATION, STEPPING, TERMINATED = range(4)
+
+
+def fmi_entry(method):
+    """Log any failure of an FMI entry point and re-raise it as FmiError."""
+
+    @functools.wraps(method)
+    def wrapper(self, *args):
+        try:
+            return method(self, *args)
+        except FmiError as err:
+            self.log(str(err), Fmi2Status.error)
+            raise
+        except Exception as err:  # a bug or a physics failure: report, keep the instance
+            self.log(f"{method.__name__}: {type(err).__name__}: {err}\n{traceback.format_exc()}",
+                     Fmi2Status.error)
+            raise FmiError(f"{method.__name__} failed: {err}") from err
+
+    return wrapper
+
+
+class RingSlave(Fmi2Slave):
+    """Base of every ringfmu unit; subclasses set ``interface`` and the hooks."""
+
+    interface: tuple[Var, ...] = ()
+    description = ""
+    #: attributes set in setup() that never change afterwards: kept by reference in states
+    shared_state: tuple[str, ...] = ()
+    #: DefaultExperiment of the unit: (start, stop, step) [s]
+    default_experiment_times = (0.0, 0.06, 2.5e-5)
+    #: GUID written by the build into the FMU's entry module; checked at instantiation
+    fmu_guid: str | None = None
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        guid = kwargs.get("guid")
+        if self.fmu_guid and guid and guid != self.fmu_guid:
+            raise FmiError(f"fmuGUID = {guid} does not match this FMU's guid {self.fmu_guid}")
+        self.author = "ringfmu"
+        self.version = _version()
+        self._phase = INSTANTIATED
+        self._dirty_setup = True
+        self._dirty_outputs = True
+        self.time = 0.0
+        self._by_vr: list[Var] = []
+        for var in self.interface:
+            setattr(self, var.name, var.start if var.start is not None else _zero(var))
+            self.register_variable(_PYTHONFMU_TYPES[var.fmi_type](
+                var.name,
+                causality=getattr(Fmi2Causality, var.causality),
+                variability=getattr(Fmi2Variability, var.fmi_variability),
+                description=var.description or None,
+            ))
+            self._by_vr.append(var)
+        self._feedthrough = any(v.depends for v in self.interface)
+
+    # -- hooks -------------------------------------------------------------------
+    def check_parameters(self) -> list[str]:
+        """Cross-parameter problems, each naming the variable, value and valid range."""
+        return []
+
+    def setup(self) -> None:
+        """Build the physics objects from the parameters."""
+
+    def step(self, t: float, h: float) -> None:
+        """Advance the internal state from t to t + h [s]."""
+
+    def compute_outputs(self) -> None:
+        """Set the outputs from the internal state and the current inputs."""
+
+    # -- FMI entry points (names and signatures as pythonfmu's binary calls them) --
+    @fmi_entry
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        self.time = float(start_time)
+
+    @fmi_entry
+    def enter_initialization_mode(self):
+        self._require(INSTANTIATED, "fmi2EnterInitializationMode")
+        self._phase = INITIALIZATION
+
+    @fmi_entry
+    def exit_initialization_mode(self):
+        self._require(INITIALIZATION, "fmi2ExitInitializationMode")
+        self._ensure_setup()
+        self._phase = STEPPING
+
+    @fmi_entry
+    def do_step(self, current_time, step_size):
+        self._require(STEPPING, "fmi2DoStep")
+        if not (step_size > 0.0 and step_size < float("inf")):
+            raise FmiError(f"communicationStepSize = {step_size} is not valid; valid range (0, inf) s")
+        self._refresh_outputs()
+        self.step(float(current_time), float(step_size))
+        self.time = float(current_time) + float(step_size)
+        self.compute_outputs()
+        self._dirty_outputs = False
+        return True
+
+    @fmi_entry
+    def terminate(self):
+        self._phase = TERMINATED
+
+    @fmi_entry
+    def get_real(self, vrs):
+        return [float(v) for v in self._get(vrs, "Real")]
+
+    @fmi_entry
+    def get_integer(self, vrs):
+        return [int(v) for v in self._get(vrs, "Integer")]
+
+    @fmi_entry
+    def get_boolean(self, vrs):
+        return [bool(v) for v in self._get(vrs, "Boolean")]
+
+    @fmi_entry
+    def get_string(self, vrs):
+        return [str(v) for v in self._get(vrs, "String")]
+
+    @fmi_entry
+    def set_real(self, vrs, values):
+        self._set(vrs, values, "Real")
+
+    @fmi_entry
+    def set_integer(self, vrs, values):
+        self._set(vrs, values, "Integer")
+
+    @fmi_entry
+    def set_boolean(self, vrs, values):
+        self._set(vrs, values, "Boolean")
+
+    @fmi_entry
+    def set_string(self, vrs, values):
+        self._set(vrs, values, "String")
+
+    @fmi_entry
+    def _get_fmu_state(self):
+        keep = set(self.shared_state)
+        return {k: (v if k in keep else copy.deepcopy(v))
+                for k, v in self.__dict__.items() if k not in _NOT_STATE}
+
+    @fmi_entry
+    def _set_fmu_state(self, state):
+        keep = set(self.shared_state)
+        self.__dict__.update({k: (v if k in keep else copy.deepcopy(v)) for k, v in state.items()})
+
+    @staticmethod
+    def _fmu_state_to_bytes(state) -> bytes:
+        return pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
+
+    @staticmethod
+    def _fmu_state_from_bytes(data: bytes):
+        return pickle.loads(data)
+
+    def _fmi_pop_logs(self):
+        """Queued log messages as (status, category, text), for the binary to forward."""
+        out = [(int(m.status), m.category, m.msg) for m in self.log_queue]
+        self.log_queue.clear()
+        return out
+
+    # -- internals -----------------------------------------------------------------
+    def _require(self, phase, call):
+        if self._phase != phase:
+            names = ("instantiated", "initialization mode", "step mode", "terminated")
+            raise FmiError(f"{call} is not allowed in {names[self._phase]}; "
+                           f"it needs {names[phase]}")
+
+    def _ensure_setup(self):
+        if self._dirty_setup:
+            problems = self.check_parameters()
+            if problems:
+                raise FmiError("; ".join(problems))
+            self.setup()
+            self._dirty_setup = False
+            self._dirty_outputs = True
+        self._refresh_outputs()
+
+    def _refresh_outputs(self):
+        if self._dirty_outputs:
+            self.compute_outputs()
+            self._dirty_outputs = False
+
+    def _var(self, vr, fmi_type) -> Var:
+        if not 0 <= vr < len(self._by_vr):
+            raise FmiError(f"valueReference {vr} does not exist; valid range [0, {len(self._by_vr) - 1}]")
+        var = self._by_vr[vr]
+        if var.fmi_type != fmi_type:
+            raise FmiError(f"{var.name} (valueReference {vr}) is a {var.fmi_type}, not a {fmi_type}")
+        return var
+
+    def _get(self, vrs, fmi_type):
+        vars_ = [self._var(vr, fmi_type) for vr in vrs]
+        if any(v.causality == "output" for v in vars_):
+            if self._phase == INSTANTIATED:
+                raise FmiError("outputs are calculated from fmi2EnterInitializationMode on; "
+                               "they cannot be read in the instantiated state")
+            if self._phase == INITIALIZATION:
+                self._ensure_setup()
+            elif self._phase >= STEPPING:
+                self._refresh_outputs()
+        return [getattr(self, v.name) for v in vars_]
+
+    def _set(self, vrs, values, fmi_type):
+        checked = []
+        for vr, value in zip(vrs, values):
+            var = self._var(vr, fmi_type)
+            if var.causality == "output":
+                raise FmiError(f"{var.name} is an output and cannot be set")
+            if var.causality == "parameter" and self._phase >= STEPPING:
+                raise FmiError(f"{var.name} is a fixed parameter; it cannot be set after "
+                               f"initialization (set it before fmi2ExitInitializationMode)")
+            checked.append((var, var.check(value)))
+        # all values valid: apply them together, so a rejected call changes nothing
+        for var, value in checked:
+            setattr(self, var.name, value)
+            if var.causality == "parameter":
+                self._dirty_setup = True
+            elif self._feedthrough:
+                self._dirty_outputs = True
+
+
+_NOT_STATE = frozenset({"vars", "log_queue", "_by_vr"})
+
+
+def _zero(var: Var):
+    return var.type()
+
+
+def _version() -> str:
+    from .. import __version__
+
+    return __version__

@@ -1,0 +1,1 @@
+"""One thin slave per mechanism: declared interface, validation, calls into physics."""

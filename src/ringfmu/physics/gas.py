@@ -1,0 +1,26 @@
+"""Thermodynamic properties of the cylinder charge."""
+from __future__ import annotations
+
+import numpy as np
+
+#: Specific gas constant of air [J/(kg K)].
+R_AIR = 287.05
+
+
+def gamma_charge(T):
+    """Ratio of specific heats of the cylinder charge against temperature.
+
+    Quadratic fit of Brunt, Rai & Emtage (SAE 980595), used in heat-release analysis
+    of single-zone cylinder models; valid for roughly 300-3000 K.
+
+    Parameters
+    ----------
+    T : float or ndarray
+        Gas temperature [K].
+
+    Returns
+    -------
+    gamma : float or ndarray
+        cp / cv [-].
+    """
+    return 1.338 - 6.0e-5 * T + 1.0e-8 * T * T
