@@ -1,0 +1,75 @@
+"""The `ringfmu` command line: build, validate, simulate."""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def _build(args):
+    from .fmi.build import build
+
+    for path in build(args.dest):
+        print(path)
+    return 0
+
+
+def _validate(args):
+    from fmpy.validation import validate_fmu
+
+    from .fmi.build import ensure_built
+
+    paths = [Path(p) for p in args.fmus] or list(ensure_built(args.dest).values())
+    failed = 0
+    for path in paths:
+        problems = validate_fmu(str(path))
+        print(f"{path}: {'ok' if not problems else f'{len(problems)} problem(s)'}")
+        for p in problems:
+            print(f"  - {p}")
+        failed += bool(problems)
+    return 1 if failed else 0
+
+
+def _simulate(args):
+    from .master import cosim, results, scenario
+
+    sc = scenario.load(args.scenario)
+    out = Path(args.out or Path("results") / sc.path.stem)
+    out.mkdir(parents=True, exist_ok=True)
+    result = cosim.run(sc, fmu_dir=args.dest, cycles=args.cycles, progress=not args.quiet)
+    csv_path = results.write_csv(result, out / "timeseries.csv")
+    png = results.plot_cycle(result, out / "cycle.png", title=sc.name)
+    cols = result["columns"]
+    if "EngineCycle.p_cyl" in cols:
+        i = int(cols["EngineCycle.p_cyl"].argmax())
+        print(f"peak cylinder pressure {cols['EngineCycle.p_cyl'][i] / 1e5:.1f} bar at "
+              f"{cols['CrankKinematics.theta'][i]:.1f} deg, IMEP "
+              f"{cols['EngineCycle.imep'][-1] / 1e5:.2f} bar")
+    print(f"wrote {csv_path} and {png}")
+    return 0
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="ringfmu", description=__doc__)
+    parser.add_argument("--dest", default="fmus", help="folder of the built FMUs (default: fmus)")
+    sub = parser.add_subparsers(dest="command", required=True)
+    sub.add_parser("build", help="build one FMU per unit into --dest").set_defaults(func=_build)
+    p = sub.add_parser("validate", help="validate FMUs (fmpy checks and the FMI 2.0 XSD)")
+    p.add_argument("fmus", nargs="*", help="FMU files (default: build and check every unit)")
+    p.set_defaults(func=_validate)
+    p = sub.add_parser("simulate", help="co-simulate a scenario through FMI")
+    p.add_argument("scenario", help="scenario TOML file")
+    p.add_argument("--cycles", type=int, default=None, help="engine cycles (default: scenario's)")
+    p.add_argument("--out", default=None, help="results folder (default: results/<scenario>)")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_simulate)
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (ValueError, RuntimeError, FileNotFoundError) as err:
+        print(f"ringfmu: error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Master layer: scenarios, co-simulation of the FMUs through FMI (fmpy), results."""

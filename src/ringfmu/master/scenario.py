@@ -1,0 +1,76 @@
+"""Engine scenarios (TOML): geometry, operating point, boundary mode, run settings.
+
+Values are SI numbers or strings "number display-unit" ("95.4 mm", "2000 rpm"); the
+unit of each is the FMU variable's.  ``[engine]`` entries go to every unit that has a
+parameter (or input) of that name; ``speed`` also drives the crank's ``omega`` input.
+``[units.<Unit>]`` entries go to that unit only.  Relative file paths are taken from
+the scenario's folder.
+"""
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..fmi.catalog import UNITS
+from ..fmi.si_units import to_si
+
+#: scenario name -> names of the FMU variables it sets
+ENGINE_ALIASES = {"speed": ("speed", "omega")}
+#: the coupling of the present units: (source unit, output, target unit, input)
+CONNECTIONS = (("CrankKinematics", "theta", "EngineCycle", "theta"),)
+
+
+@dataclass
+class Scenario:
+    """A loaded scenario with every start value resolved to SI."""
+
+    name: str
+    path: Path
+    cycles: int
+    step_deg: float
+    speed: float  # rad/s
+    units: list = field(default_factory=list)
+    start_values: dict = field(default_factory=dict)  # unit -> {variable: value}
+    connections: tuple = CONNECTIONS
+
+
+def _value(var, raw, base: Path):
+    if var.type is float:
+        return to_si(raw, var.unit or "1")
+    if var.type is str and var.name.endswith("_file") and raw:
+        return str((base / raw).resolve())
+    return var.type(raw)
+
+
+def load(path) -> Scenario:
+    """Read a scenario file; raises ValueError naming any unknown unit or variable."""
+    path = Path(path)
+    data = tomllib.loads(path.read_text())
+    run = data.get("run", {})
+    engine = data.get("engine", {})
+    sections = data.get("units", {})
+    unknown = set(sections) - set(UNITS)
+    if unknown:
+        raise ValueError(f"{path}: unknown unit(s) {sorted(unknown)}; valid: {sorted(UNITS)}")
+    units = list(data.get("system", {}).get("units", UNITS))
+    starts = {u: {} for u in units}
+    for unit in units:
+        by_name = {v.name: v for v in UNITS[unit].interface if v.causality != "output"}
+        for key, raw in engine.items():
+            for target in ENGINE_ALIASES.get(key, (key,)):
+                if target in by_name:
+                    starts[unit][target] = _value(by_name[target], raw, path.parent)
+        for key, raw in sections.get(unit, {}).items():
+            if key not in by_name:
+                raise ValueError(f"{path}: [units.{unit}] {key} is no parameter or input of "
+                                 f"{unit}; valid: {', '.join(sorted(by_name))}")
+            starts[unit][key] = _value(by_name[key], raw, path.parent)
+    if "speed" not in engine:
+        raise ValueError(f"{path}: [engine] speed is missing")
+    speed = to_si(engine["speed"], "rad/s")
+    step = to_si(run.get("step", "0.5 deg"), "deg")
+    if not 0.0 < step <= 10.0:
+        raise ValueError(f"{path}: [run] step = {step:g} deg is outside the valid range (0, 10] deg")
+    return Scenario(name=data.get("name", path.stem), path=path, cycles=int(run.get("cycles", 2)),
+                    step_deg=step, speed=speed, units=units, start_values=starts)
