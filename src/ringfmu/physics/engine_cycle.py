@@ -59,6 +59,8 @@ class WiebeSettings:
         Mean combustion-chamber wall temperature [K].
     blowdown_deg : float
         Decay angle of the blowdown after EVO [deg].
+    heat_loss : bool
+        Woschni wall heat loss on (default) or off (adiabatic, for limit-case checks).
     """
 
     speed: float
@@ -74,6 +76,7 @@ class WiebeSettings:
     q_fuel: float = 2000.0
     T_wall: float = 450.0
     blowdown_deg: float = 25.0
+    heat_loss: bool = True
 
 
 @dataclass
@@ -176,7 +179,7 @@ def _closed_cycle(geom, s: WiebeSettings, q_fuel, theta_eval):
                                  s.T_intake, s.p_intake, V_ivc, p, p_mot)
         h = woschni.heat_transfer_coefficient(geom.bore, p, T, w)
         area = 2.0 * geom.piston_area + np.pi * geom.bore * V / geom.piston_area
-        dq_wall = h * area * (T - s.T_wall) / omega_deg
+        dq_wall = h * area * (T - s.T_wall) / omega_deg if s.heat_loss else 0.0
         dq_burn = q_fuel * _wiebe_rate(s, theta)
         return [((g - 1.0) * (dq_burn - dq_wall) - g * p * dV) / V]
 

@@ -86,7 +86,7 @@ class CrankGeometry:
     @property
     def phi_bdc(self) -> float:
         """Crank angle of the true BDC, measured from the cylinder axis [rad]."""
-        return float(np.pi + np.arcsin(self.pin_offset / (self.rod_length - self.crank_radius)))
+        return float(np.pi - np.arcsin(self.pin_offset / (self.rod_length - self.crank_radius)))
 
 
 def rod_angle(geom: CrankGeometry, phi):

@@ -1,0 +1,105 @@
+"""Bad input: fmi2Error with a message naming variable, value and range; the host goes on."""
+import math
+
+import numpy as np
+import pytest
+from fmpy.fmi1 import FMICallException
+
+from .host import Host
+
+
+@pytest.fixture
+def crank(fmu_dir, tmp_path):
+    h = Host(fmu_dir / "CrankKinematics.fmu", tmp_path)
+    yield h
+    h.close()
+
+
+@pytest.fixture
+def cycle(fmu_dir, tmp_path):
+    h = Host(fmu_dir / "EngineCycle.fmu", tmp_path)
+    yield h
+    h.close()
+
+
+def _error_status(call):
+    with pytest.raises(FMICallException) as err:
+        call()
+    return err.value.status
+
+
+def test_negative_bore_is_refused_naming_the_range(crank):
+    assert _error_status(lambda: crank.set(bore=-0.09)) == 3
+    assert any("bore = -0.09 m" in m and "[0.001, 2] m" in m for m in crank.errors())
+    assert crank.get("bore") == pytest.approx(0.0954)  # not applied
+
+
+def test_rod_shorter_than_crank_radius_plus_offset_fails_initialization(crank):
+    crank.set(rod_length=0.05)
+    crank.fmu.enterInitializationMode()
+    assert _error_status(crank.fmu.exitInitializationMode) == 3
+    assert any("rod_length = 0.05 m" in m for m in crank.errors())
+
+
+@pytest.mark.parametrize("speed, text", [(math.nan, "omega = nan is not finite"),
+                                         (-10.0, "omega = -10 rad/s is outside")])
+def test_bad_speed_is_refused_and_nothing_computed_is_lost(crank, speed, text, fmu_dir, tmp_path):
+    crank.initialize()
+    ref = Host(fmu_dir / "CrankKinematics.fmu", tmp_path).initialize()
+    h = 1e-4
+    for k in range(50):
+        if k == 20:
+            assert _error_status(lambda: crank.set(omega=speed)) == 3
+        crank.fmu.doStep(k * h, h)
+        ref.fmu.doStep(k * h, h)
+    assert any(text in m for m in crank.errors()), crank.messages
+    assert crank.outputs() == ref.outputs()  # the rejected value changed nothing
+    ref.close()
+
+
+def test_parameter_after_initialization_and_step_before_it_are_refused(crank):
+    assert _error_status(lambda: crank.fmu.doStep(0.0, 1e-4)) == 3
+    crank.initialize()
+    assert _error_status(lambda: crank.set(bore=0.1)) == 3
+    assert any("fixed parameter" in m for m in crank.errors())
+    crank.fmu.doStep(0.0, 1e-4)  # still usable
+
+
+def _trace(path, theta, p, T):
+    np.savetxt(path, np.column_stack([theta, p, T]), delimiter=",", header="theta,p,T", comments="")
+    return str(path)
+
+
+@pytest.mark.parametrize("mutate, text", [
+    (lambda t: np.delete(t, range(10, 20)), "gap of"),
+    (lambda t: t[[0, 2, 1, *range(3, len(t))]], "not strictly increasing"),
+])
+def test_trace_with_gaps_or_unordered_angles_is_refused(cycle, tmp_path, mutate, text):
+    theta = mutate(np.arange(0.0, 720.0, 2.0))
+    p = 1e5 + 50e5 * np.exp(-((theta - 365) / 30) ** 2)
+    path = _trace(tmp_path / "trace.csv", theta, p, 300 + p / 1e4)
+    cycle.set(mode="trace", trace_file=path)
+    cycle.fmu.enterInitializationMode()
+    assert _error_status(cycle.fmu.exitInitializationMode) == 3
+    assert any("trace_file" in m and text in m for m in cycle.errors()), cycle.errors()
+
+
+def test_trace_mode_replays_a_valid_trace(cycle, tmp_path):
+    theta = np.arange(0.0, 720.0, 1.0)
+    p = 1e5 + 50e5 * np.exp(-((theta - 365) / 30) ** 2)
+    cycle.initialize(mode="trace", trace_file=_trace(tmp_path / "t.csv", theta, p, 300 + p / 1e4))
+    cycle.set(theta=365.0)
+    assert cycle.get("p_cyl") == pytest.approx(51e5, rel=1e-4)
+    assert cycle.get("p_max") == pytest.approx(51e5, rel=1e-4)
+
+
+def test_unknown_mode_is_refused(cycle):
+    assert _error_status(lambda: cycle.set(mode="diesel")) == 3
+    assert any("mode = 'diesel'" in m and "'wiebe', 'trace'" in m for m in cycle.errors())
+
+
+def test_unreachable_peak_pressure_is_refused(cycle):
+    cycle.set(p_max_target=20e5)
+    cycle.fmu.enterInitializationMode()
+    assert _error_status(cycle.fmu.exitInitializationMode) == 3
+    assert any("p_max_target" in m and "motored peak" in m for m in cycle.errors())

@@ -1,0 +1,49 @@
+"""A plain C host (no Python in the process, no PYTHONPATH, no LD_PRELOAD) runs every unit."""
+import math
+import shutil
+import subprocess
+import zipfile
+from pathlib import Path
+
+import fmpy
+import pytest
+from fmpy import read_model_description
+
+from ringfmu.fmi.catalog import UNITS
+
+HOST_C = Path(__file__).resolve().parents[1] / "c_host" / "fmu_host.c"
+
+
+@pytest.fixture(scope="module")
+def host_exe(tmp_path_factory):
+    if shutil.which("gcc") is None:
+        pytest.fail("gcc is required (it also builds the FMU binaries)")
+    exe = tmp_path_factory.mktemp("c_host") / "fmu_host"
+    headers = Path(fmpy.__file__).with_name("c-code")
+    subprocess.run(["gcc", "-O1", f"-I{headers}", str(HOST_C), "-o", str(exe), "-ldl"], check=True)
+    return exe
+
+
+def _run(host_exe, fmu, workdir, steps, h, var, cycles=1):
+    md = read_model_description(str(fmu))
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(workdir)
+    vr = next(v.valueReference for v in md.modelVariables if v.name == var)
+    binary = workdir / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so"
+    proc = subprocess.run(
+        [str(host_exe), str(binary), (workdir / "resources").as_uri(), md.guid, str(steps),
+         repr(h), str(vr), str(cycles)],
+        env={"PATH": "/usr/bin:/bin"}, capture_output=True, text=True, timeout=300)
+    return proc
+
+
+@pytest.mark.parametrize("name, var", [("CrankKinematics", "theta"), ("EngineCycle", "imep")])
+def test_plain_c_host_loads_steps_and_frees_every_unit(host_exe, fmu_dir, tmp_path, name, var):
+    assert set(UNITS) == {"CrankKinematics", "EngineCycle"}  # add new units here
+    proc = _run(host_exe, fmu_dir / f"{name}.fmu", tmp_path, 120, 1.0 / 12000.0, var, cycles=3)
+    assert proc.returncode == 0, proc.stderr
+    value = float(proc.stdout)
+    if name == "CrankKinematics":  # 120 steps of 1 deg at 2000 rpm
+        assert value == pytest.approx(120.0, abs=1e-9)
+    else:
+        assert math.isfinite(value) and 10e5 < value < 40e5

@@ -1,0 +1,58 @@
+"""FMU state: get/step/set/step is bit-identical, serialisation round-trips, reset."""
+import pytest
+
+from ringfmu.fmi.catalog import UNITS
+
+from .host import Host
+
+H = 1.0 / 12000.0  # 1 deg at 2000 rpm
+
+
+def _drive(host, name, k):
+    if name == "EngineCycle":
+        host.set(theta=(k * 7.0) % 720.0)
+
+
+@pytest.mark.parametrize("name", sorted(UNITS))
+def test_get_step_set_step_is_bit_identical(fmu_dir, tmp_path, name):
+    host = Host(fmu_dir / f"{name}.fmu", tmp_path).initialize()
+    for k in range(30):
+        _drive(host, name, k)
+        host.fmu.doStep(k * H, H)
+    state = host.fmu.getFMUstate()
+    first = []
+    for k in range(30, 60):
+        _drive(host, name, k)
+        host.fmu.doStep(k * H, H)
+        first.append(host.outputs())
+    host.fmu.setFMUstate(state)
+    blob = host.fmu.serializeFMUstate(state)
+    again = []
+    for k in range(30, 60):
+        _drive(host, name, k)
+        host.fmu.doStep(k * H, H)
+        again.append(host.outputs())
+    assert again == first
+    restored = host.fmu.deSerializeFMUstate(blob)
+    host.fmu.setFMUstate(restored)
+    _drive(host, name, 30)
+    host.fmu.doStep(30 * H, H)
+    assert host.outputs() == first[0]
+    host.fmu.freeFMUstate(state)
+    host.fmu.freeFMUstate(restored)
+    host.close()
+
+
+def test_reset_returns_to_the_state_right_after_instantiation(fmu_dir, tmp_path):
+    host = Host(fmu_dir / "CrankKinematics.fmu", tmp_path)
+    host.initialize(theta_start=100.0, omega=300.0)
+    for k in range(10):
+        host.fmu.doStep(k * H, H)
+    host.fmu.reset()
+    assert host.get("theta_start") == 0.0 and host.get("omega") == pytest.approx(209.43951, rel=1e-6)
+    host.fmu.setupExperiment(startTime=0.0)
+    host.initialize()
+    fresh = Host(fmu_dir / "CrankKinematics.fmu", tmp_path).initialize()
+    assert host.outputs() == fresh.outputs()
+    host.close()
+    fresh.close()

@@ -1,0 +1,38 @@
+"""Every unit: built, validated by fmpy, simulated alone, compared with its reference CSV."""
+import numpy as np
+import pytest
+from fmpy.validation import validate_fmu
+
+from ringfmu.fmi.catalog import UNITS
+
+from .alone import read_reference, simulate
+
+
+@pytest.mark.parametrize("name", sorted(UNITS))
+def test_fmu_validates(fmu_dir, name):
+    assert validate_fmu(str(fmu_dir / f"{name}.fmu")) == []
+
+
+@pytest.mark.parametrize("name", sorted(UNITS))
+def test_simulated_alone_matches_reference(fmu_dir, name):
+    result = simulate(name, fmu_dir)
+    ref = read_reference(name)
+    assert set(result.dtype.names) == set(ref)
+    for col, expected in ref.items():
+        scale = max(np.abs(expected).max(), 1e-30)
+        np.testing.assert_allclose(result[col], expected, rtol=1e-7, atol=1e-9 * scale,
+                                   err_msg=f"{name}.{col}")
+
+
+def test_crank_reference_is_the_exact_kinematics(fmu_dir):
+    """The reference itself is physics: theta grows at omega, x_p follows seed 003."""
+    from ringfmu.physics import kinematics as k
+
+    ref = read_reference("CrankKinematics")
+    omega = 2000 * np.pi / 30
+    theta = np.degrees(omega * ref["time"])
+    np.testing.assert_allclose(np.unwrap(ref["theta"], period=720), theta, atol=1e-9)
+    g = k.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
+    x, v, a, _ = k.piston_motion(g, np.radians(theta), omega)
+    np.testing.assert_allclose(ref["x_p"], x, atol=1e-12)
+    np.testing.assert_allclose(ref["a_p"], a, rtol=1e-9)
