@@ -75,6 +75,7 @@ class RingSlave(Fmi2Slave):
         self._dirty_outputs = True
         self.time = 0.0
         self._by_vr: list[Var] = []
+        self._vr_of_type: dict[str, dict[int, Var]] = {t: {} for t in _PYTHONFMU_TYPES}
         for var in self.interface:
             setattr(self, var.name, var.start if var.start is not None else _zero(var))
             self.register_variable(_PYTHONFMU_TYPES[var.fmi_type](
@@ -83,6 +84,7 @@ class RingSlave(Fmi2Slave):
                 variability=getattr(Fmi2Variability, var.fmi_variability),
                 description=var.description or None,
             ))
+            self._vr_of_type[var.fmi_type][len(self._by_vr)] = var
             self._by_vr.append(var)
         self._feedthrough = any(v.depends for v in self.interface)
 
@@ -121,7 +123,6 @@ class RingSlave(Fmi2Slave):
         self._require(STEPPING, "fmi2DoStep")
         if not (step_size > 0.0 and step_size < float("inf")):
             raise FmiError(f"communicationStepSize = {step_size} is not valid; valid range (0, inf) s")
-        self._refresh_outputs()
         self.step(float(current_time), float(step_size))
         self.time = float(current_time) + float(step_size)
         self.compute_outputs()
@@ -220,7 +221,13 @@ class RingSlave(Fmi2Slave):
         return var
 
     def _get(self, vrs, fmi_type):
-        vars_ = [self._var(vr, fmi_type) for vr in vrs]
+        table = self._vr_of_type[fmi_type]
+        try:
+            vars_ = [table[vr] for vr in vrs]
+        except KeyError:  # name the offending reference
+            vars_ = [self._var(vr, fmi_type) for vr in vrs]
+        if self._phase == STEPPING and not self._dirty_outputs:  # the common case
+            return [getattr(self, v.name) for v in vars_]
         if any(v.causality == "output" for v in vars_):
             if self._phase == INSTANTIATED:
                 raise FmiError("outputs are calculated from fmi2EnterInitializationMode on; "
@@ -233,8 +240,9 @@ class RingSlave(Fmi2Slave):
 
     def _set(self, vrs, values, fmi_type):
         checked = []
+        table = self._vr_of_type[fmi_type]
         for vr, value in zip(vrs, values):
-            var = self._var(vr, fmi_type)
+            var = table.get(vr) or self._var(vr, fmi_type)
             if var.causality == "output":
                 raise FmiError(f"{var.name} is an output and cannot be set")
             if var.causality == "parameter" and self._phase >= STEPPING:

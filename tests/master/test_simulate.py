@@ -1,0 +1,64 @@
+"""`ringfmu simulate` on the default scenario, cross-checked against in-process physics."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ringfmu.cli import main
+from ringfmu.fmi.si_units import to_si
+from ringfmu.master import results, scenario
+from ringfmu.physics import engine_cycle as ec
+from ringfmu.physics import kinematics as k
+
+DEFAULT = Path(__file__).resolve().parents[2] / "scenarios" / "isuzu_4jj1_2000rpm.toml"
+
+
+@pytest.fixture(scope="module")
+def run(fmu_dir, tmp_path_factory):
+    out = tmp_path_factory.mktemp("run")
+    assert main(["--dest", str(fmu_dir), "simulate", str(DEFAULT), "--cycles", "1",
+                 "--out", str(out), "--quiet"]) == 0
+    return out
+
+
+def test_writes_results_with_units_and_a_plot(run):
+    cols, units = results.read_csv(run / "timeseries.csv")
+    assert units["EngineCycle.p_cyl"] == "Pa" and units["CrankKinematics.x_p"] == "m"
+    assert len(cols["time"]) == 1441  # one cycle at 0.5 deg, both ends
+    assert (run / "cycle.png").stat().st_size > 10_000
+
+
+def test_master_through_fmi_equals_the_physics_in_process(run):
+    cols, _ = results.read_csv(run / "timeseries.csv")
+    sc = scenario.load(DEFAULT)
+    crank = sc.start_values["CrankKinematics"]
+    geom = k.CrankGeometry(crank["bore"], crank["stroke"], crank["rod_length"],
+                           crank["pin_offset"], crank["compression_ratio"])
+    theta = np.degrees(sc.speed * cols["time"])
+    np.testing.assert_allclose(np.unwrap(cols["CrankKinematics.theta"], period=720), theta, atol=1e-8)
+    x, v, a, _ = k.piston_motion(geom, np.radians(theta), sc.speed)
+    np.testing.assert_allclose(cols["CrankKinematics.v_p"], v, atol=1e-10)
+    ecs = sc.start_values["EngineCycle"]
+    s = ec.WiebeSettings(speed=sc.speed, p_intake=ecs["p_intake"], T_intake=ecs["T_intake"],
+                         p_exhaust=ecs["p_exhaust"], theta_ivc=ecs["theta_ivc"],
+                         theta_evo=ecs["theta_evo"], theta_soc=ecs["theta_soc"],
+                         duration=ecs["burn_duration"], T_wall=ecs["T_wall"])
+    q = ec.heat_for_peak_pressure(geom, s, ecs["p_max_target"])
+    table = ec.wiebe_cycle(geom, s, q)
+    p = [table.state(t % 720.0)[0] for t in theta]
+    np.testing.assert_allclose(cols["EngineCycle.p_cyl"], p, rtol=1e-9)
+
+
+def test_default_scenario_hits_its_published_operating_point(run):
+    cols, _ = results.read_csv(run / "timeseries.csv")
+    assert cols["EngineCycle.p_max"][-1] == pytest.approx(to_si("145 bar", "Pa"), rel=1e-6)
+    # 408 Nm from 2999 cc is a BMEP of 17.1 bar; indicated must exceed it by the friction
+    bmep = 4 * np.pi * 408.0 / 2.999e-3
+    assert 1.0 < cols["EngineCycle.imep"][-1] / bmep < 1.15
+
+
+def test_unknown_scenario_variable_is_named(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(DEFAULT.read_text().replace("T_wall = 450.0", "T_wal = 450.0"))
+    with pytest.raises(ValueError, match="T_wal is no parameter or input of EngineCycle"):
+        scenario.load(bad)
