@@ -1,5 +1,6 @@
 """The units ringfmu ships, by model identifier."""
 from .slaves.crank_kinematics import CrankKinematics
 from .slaves.engine_cycle import EngineCycle
+from .slaves.gas_network import GasNetwork
 
-UNITS = {cls.__name__: cls for cls in (CrankKinematics, EngineCycle)}
+UNITS = {cls.__name__: cls for cls in (CrankKinematics, EngineCycle, GasNetwork)}

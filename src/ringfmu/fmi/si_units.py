@@ -26,6 +26,7 @@ UNITS: dict[str, Unit] = {
     "m": Unit({"m": 1}, display={"mm": (1e3, 0.0), "um": (1e6, 0.0)}),
     "m2": Unit({"m": 2}, display={"mm2": (1e6, 0.0)}),
     "m3": Unit({"m": 3}, display={"cm3": (1e6, 0.0), "L": (1e3, 0.0)}),
+    "m3/s": Unit({"m": 3, "s": -1}, display={"L/min": (6e4, 0.0)}),
     "s": Unit({"s": 1}, display={"ms": (1e3, 0.0)}),
     "kg": Unit({"kg": 1}, display={"g": (1e3, 0.0)}),
     "K": Unit({"K": 1}, display={"degC": (1.0, -273.15)}),

@@ -1,0 +1,339 @@
+"""Inter-ring gas network: vessels joined by orifices, a labyrinth seal.
+
+Seed 001 §2.1 and Fig. 2 (AVL GLIDE), seed 004 §2.2 and Fig. 2, seed 003 §3.4.
+
+Vessels (index): 0 crown land (above ring 1), 1 groove 1 (behind ring 1), 2 second
+land, 3 groove 2, 4 third land, 5 groove 3 (behind the oil control ring); boundaries
+6 cylinder and 7 crankcase.  Orifices (index: from -> to, positive toward the
+crankcase):
+
+    0 top land clearance   cylinder -> crown       pi B c_land1
+    1, 4, 7 upper flanks   land above -> groove i  pi D_i g_upper + residual
+    2, 5, 8 lower flanks   groove i -> land below  pi D_i g_lower + residual
+    3, 6, 9 ring gaps      land above -> land below  s_hot * gap depth
+    10 oil-ring drain      groove 3 -> crankcase   drain holes
+
+Flow: seed 001 Eq. 1 (:mod:`ringfmu.physics.orifice`).  Vessel state: isothermal at the
+local piston temperature, p = m R T / V (seed 001 Eq. 2, in its time-continuous form).
+Residual flow area of a flank (seed 001 Eq. 3): ``A = A0 exp(-p_F f_eps / 50 bar)``
+with A0 = pi D h_res and p_F the contact pressure of the ring on that flank, taken as
+the net axial gas pressure pressing it there (the paper gives the form, not h_res or
+f_eps: h_res = 0.25 um (about the flank roughness), f_eps = 1 are chosen: a gap that closes by 1/e
+at 50 bar).  Flank gaps from lift and twist: the face rotates about the cross-section
+centroid, so the gap at the inner and outer edge differs by twist * radial width and
+the narrower edge controls the flow.  Ring gaps widen or close with the thermal
+expansion of bore and ring: s_hot = s + pi B (a_bore (T_liner - T_ref) - a_ring (T_ring - T_ref)),
+the ring at the mean of its groove's piston temperature and the liner temperature
+(it conducts the piston's heat to the liner).
+
+Integration: the network is stiff (volumes of 1e-7 m^3, pressure ratios near 200).
+Each communication step is integrated by the adaptive L-stable SDIRK2 of
+:mod:`ringfmu.physics.stiff`; the cumulated flows from the cylinder and into the
+crankcase are integrated by the same stages, so the gas mass balance closes to
+rounding error.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import stiff
+from .orifice import R_GAS, mass_flow
+
+N_VESSELS = 6
+CYL, CC = 6, 7
+VESSELS = ("crown", "groove1", "land2", "groove2", "land3", "groove3")
+#: (from, to) of every orifice, see the module docstring
+ORIFICES = ((CYL, 0), (0, 1), (1, 2), (0, 2), (2, 3), (3, 4), (2, 4), (4, 5), (5, CC), (4, CC),
+            (5, CC))
+_FROM = np.array([a for a, _ in ORIFICES])
+_TO = np.array([b for _, b in ORIFICES])
+_UPPER, _LOWER, _GAP = np.array([1, 4, 7]), np.array([2, 5, 8]), np.array([3, 6, 9])
+#: vessel above, groove behind, vessel below each ring (7 = crankcase)
+RING_SIDES = ((0, 1, 2), (2, 3, 4), (4, 5, CC))
+_ABOVE = np.array([a for a, _, _ in RING_SIDES])
+_BELOW = np.array([c for _, _, c in RING_SIDES])
+P_RESIDUAL_REF = 50e5  # the "50" of seed 001 Eq. 3, read as bar
+
+
+@dataclass(frozen=True)
+class Ring:
+    """One ring in its groove.
+
+    Parameters
+    ----------
+    height : float
+        Axial height of the ring [m].
+    width : float
+        Radial width of the ring [m].
+    clearance : float
+        Axial clearance in the groove, groove width minus ring height [m].
+    groove_depth : float
+        Radial depth of the groove below the land's outer diameter [m].
+    end_gap : float
+        Cold end gap in the bore, at T_ref [m].
+    gap_depth : float
+        Radial extent of the flow passage through the end gap [m].
+    cd_gap, cd_flank : float
+        Discharge coefficients of the end gap and of the flank clearances [-].
+    """
+
+    height: float
+    width: float
+    clearance: float
+    groove_depth: float
+    end_gap: float
+    gap_depth: float
+    cd_gap: float = 0.65
+    cd_flank: float = 0.7
+
+
+@dataclass(frozen=True)
+class PackGeometry:
+    """Piston ring pack geometry for the gas network.
+
+    Parameters
+    ----------
+    bore : float
+        Cylinder bore [m].
+    land_height : tuple of 3 float
+        Axial height of the top, second and third land [m].
+    land_clearance : tuple of 3 float
+        Radial piston-to-liner clearance of each land [m].
+    chamfer : tuple of 3 float
+        45-degree chamfer size at the groove edges below each land [m].
+    rings : tuple of 3 Ring
+        Top, second and oil control ring.
+    drain_area : float
+        Flow area of the oil control ring groove's drain holes [m^2].
+    cd_topland, cd_drain : float
+        Discharge coefficients of the top land clearance and the drain [-].
+    residual_gap : float
+        h_res of seed 001 Eq. 3: equivalent flank gap at zero contact pressure [m].
+    f_eps : float
+        Surface elasticity factor of seed 001 Eq. 3 [-].
+    alpha_ring, alpha_bore : float
+        Thermal expansion coefficients of ring and liner [1/K].
+    T_liner : float
+        Liner temperature at the rings, for the hot end gap [K].
+    T_ref : float
+        Temperature at which the end gaps are given [K].
+    kappa : float
+        Ratio of specific heats of the crevice gas [-].
+    """
+
+    bore: float
+    land_height: tuple
+    land_clearance: tuple
+    chamfer: tuple
+    rings: tuple
+    drain_area: float = 2.5e-5
+    cd_topland: float = 0.7
+    cd_drain: float = 0.6
+    residual_gap: float = 0.25e-6
+    f_eps: float = 1.0
+    alpha_ring: float = 11.5e-6
+    alpha_bore: float = 11.0e-6
+    T_liner: float = 420.0
+    T_ref: float = 293.15
+    kappa: float = 1.35
+
+
+def ring_diameter(geom: PackGeometry, i: int) -> float:
+    """Mean diameter of ring i's flanks [m]."""
+    return geom.bore - geom.rings[i].width
+
+
+def vessel_volumes(geom: PackGeometry) -> np.ndarray:
+    """Gas volume of each vessel [m^3].
+
+    Lands: annulus of the land clearance over the land height plus the chamfers of
+    the two groove edges bounding it.  Grooves: the space behind the ring (groove
+    depth plus land clearance minus ring width) over the groove width, plus the flank
+    clearance beside the ring, which the ring only shifts between its two flanks.
+    """
+    B = geom.bore
+    V = np.empty(N_VESSELS)
+    for j in range(3):
+        V[2 * j] = np.pi * B * (geom.land_clearance[j] * geom.land_height[j] + geom.chamfer[j] ** 2)
+        ring = geom.rings[j]
+        back = ring.groove_depth + geom.land_clearance[j] - ring.width
+        root = B - 2.0 * (geom.land_clearance[j] + ring.groove_depth)
+        V[2 * j + 1] = (np.pi * (root + back) * back * (ring.height + ring.clearance)
+                        + np.pi * ring_diameter(geom, j) * ring.width * ring.clearance)
+    return V
+
+
+def check_pack(geom: PackGeometry) -> list[str]:
+    """Non-physical geometry, each problem naming the parameter, value and valid range."""
+    problems = []
+    for j, ring in enumerate(geom.rings, start=1):
+        back = ring.groove_depth + geom.land_clearance[j - 1] - ring.width
+        if back <= 0.0:
+            problems.append(
+                f"groove_depth{j} = {ring.groove_depth:g} m leaves no volume behind ring {j}: "
+                f"valid range groove_depth{j} > width{j} - c_land{j} = "
+                f"{ring.width - geom.land_clearance[j - 1]:g} m")
+        if 2.0 * (geom.land_clearance[j - 1] + ring.groove_depth) >= geom.bore:
+            problems.append(f"groove_depth{j} = {ring.groove_depth:g} m is deeper than the piston "
+                            f"radius; valid range < {geom.bore / 2 - geom.land_clearance[j - 1]:g} m")
+    V = vessel_volumes(geom)
+    for name, v in zip(VESSELS, V):
+        if not v > 0.0:
+            problems.append(f"volume of {name} = {v:g} m3; valid range > 0 m3")
+    return problems
+
+
+def flank_gaps(geom: PackGeometry, lift, twist):
+    """Narrowest upper and lower flank gap of each ring [m].
+
+    Parameters
+    ----------
+    geom : PackGeometry
+        Ring pack.
+    lift : array of 3
+        Axial lift of each ring from the lower flank [m].
+    twist : array of 3
+        Twist angle of each ring, positive when the inner edge turns up [rad].
+
+    Returns
+    -------
+    upper, lower : ndarray of 3
+        Narrowest gap on each flank [m]; negative means lift and twist overlap the groove.
+    """
+    c = np.array([r.clearance for r in geom.rings])
+    half = 0.5 * np.array([r.width for r in geom.rings]) * np.abs(np.asarray(twist))
+    lift = np.asarray(lift, dtype=float)
+    return c - lift - half, lift - half
+
+
+def hot_end_gap(geom: PackGeometry, T_land) -> np.ndarray:
+    """End gap of each ring in the hot bore [m] (<= 0 means the ends butt).
+
+    Parameters
+    ----------
+    geom : PackGeometry
+        Ring pack (cold gaps at T_ref, liner temperature, expansion coefficients).
+    T_land : array of 3
+        Piston temperature at each groove [K]; the ring is taken at the mean of it and
+        the liner temperature.
+    """
+    cold = np.array([r.end_gap for r in geom.rings])
+    T_ring = 0.5 * (np.asarray(T_land, dtype=float) + geom.T_liner)
+    return cold + np.pi * geom.bore * (geom.alpha_bore * (geom.T_liner - geom.T_ref)
+                                       - geom.alpha_ring * (T_ring - geom.T_ref))
+
+
+@dataclass
+class Boundary:
+    """What drives the network over one step; pressures may vary linearly in time."""
+
+    p_cyl0: float
+    p_cyl1: float
+    T_cyl: float
+    p_cc: float
+    T_land: np.ndarray  # 3 piston temperatures [K]: crown land/groove 1, land/groove 2, land/groove 3
+    lift: np.ndarray
+    twist: np.ndarray
+
+    def p_cyl(self, s: float) -> float:
+        """Cylinder pressure at the fraction s in [0, 1] of the step [Pa]."""
+        return self.p_cyl0 + (self.p_cyl1 - self.p_cyl0) * s
+
+
+@dataclass
+class NetworkState:
+    """Masses in the vessels and the cumulated boundary flows."""
+
+    m: np.ndarray  # [kg] per vessel
+    m_from_cyl: float = 0.0  # net mass that entered from the cylinder [kg]
+    m_to_cc: float = 0.0  # mass that left into the crankcase (blow-by) [kg]
+    h_sub: float = field(default=0.0)  # last accepted substep [s]
+
+
+class GasNetwork:
+    """Right-hand side and stepping of the ring-pack gas network."""
+
+    RTOL = 1e-6
+
+    def __init__(self, geom: PackGeometry):
+        self.geom = geom
+        self.V = vessel_volumes(geom)
+        self.D = np.array([ring_diameter(geom, i) for i in range(3)])
+        self.cd_flank = np.array([r.cd_flank for r in geom.rings])
+        self.cd_gap = np.array([r.cd_gap for r in geom.rings])
+        self.gap_depth = np.array([r.gap_depth for r in geom.rings])
+        self._inc = np.zeros((N_VESSELS, len(ORIFICES)))  # d m_k / dt = inc @ mdot
+        for j, (a, b) in enumerate(ORIFICES):
+            if a < N_VESSELS:
+                self._inc[a, j] -= 1.0
+            if b < N_VESSELS:
+                self._inc[b, j] += 1.0
+        self._into_cc = np.array([b == CC for _, b in ORIFICES], dtype=float)
+        self._residual0 = self.cd_flank * np.pi * self.D * geom.residual_gap
+
+    # -- algebraic parts --------------------------------------------------------------
+    def temperatures(self, T_land) -> np.ndarray:
+        """Vessel temperatures: each land and the groove below it at its piston temperature."""
+        return np.repeat(np.asarray(T_land, dtype=float), 2)
+
+    def pressures(self, m, T_land) -> np.ndarray:
+        """Vessel pressures from masses, p = m R T / V [Pa]."""
+        return m * R_GAS * self.temperatures(T_land) / self.V
+
+    def fixed_areas(self, bc: Boundary) -> np.ndarray:
+        """Cd * A of every orifice without the flanks' residual areas [m^2]; constant in a step."""
+        g = self.geom
+        upper, lower = flank_gaps(g, bc.lift, bc.twist)
+        area = np.empty(len(ORIFICES))
+        area[0] = g.cd_topland * np.pi * g.bore * g.land_clearance[0]
+        area[_UPPER] = self.cd_flank * np.pi * self.D * np.maximum(upper, 0.0)
+        area[_LOWER] = self.cd_flank * np.pi * self.D * np.maximum(lower, 0.0)
+        area[_GAP] = self.cd_gap * np.maximum(hot_end_gap(g, bc.T_land), 0.0) * self.gap_depth
+        area[10] = g.cd_drain * g.drain_area
+        return area
+
+    def areas(self, p_all, fixed) -> np.ndarray:
+        """Cd * A of all orifices: ``fixed`` plus the flanks' residual areas (seed 001 Eq. 3).
+
+        ``p_all`` holds the six vessel pressures, then cylinder and crankcase [Pa].
+        """
+        g = self.geom
+        net = p_all[_ABOVE] - p_all[_BELOW]  # gas load pressing each ring onto its lower flank
+        a0 = self._residual0
+        area = fixed.copy()
+        area[_LOWER] += a0 * np.exp(-np.maximum(net, 0.0) * g.f_eps / P_RESIDUAL_REF)
+        area[_UPPER] += a0 * np.exp(-np.maximum(-net, 0.0) * g.f_eps / P_RESIDUAL_REF)
+        return area
+
+    def flows(self, m, bc: Boundary, s: float = 1.0, fixed=None):
+        """Mass flow through every orifice, positive toward the crankcase [kg/s]."""
+        T = self.temperatures(bc.T_land)
+        p_all = np.empty(N_VESSELS + 2)
+        p_all[:N_VESSELS] = m * R_GAS * T / self.V
+        p_all[CYL], p_all[CC] = bc.p_cyl(s), bc.p_cc
+        T_all = np.empty(N_VESSELS + 2)
+        T_all[:N_VESSELS] = T
+        T_all[CYL], T_all[CC] = bc.T_cyl, T[-1]
+        area = self.areas(p_all, self.fixed_areas(bc) if fixed is None else fixed)
+        return mass_flow(area, p_all[_FROM], T_all[_FROM], p_all[_TO], T_all[_TO], self.geom.kappa)
+
+    def rhs(self, m, bc: Boundary, s: float, fixed=None):
+        """d m / dt of the vessels, and the flows [kg/s]."""
+        mdot = self.flows(np.maximum(m, 0.0), bc, s, fixed)
+        return self._inc @ mdot, mdot
+
+    # -- time stepping ------------------------------------------------------------
+    def step(self, state: NetworkState, H: float, bc: Boundary) -> NetworkState:
+        """Advance by one communication step H [s] (adaptive SDIRK2, :mod:`.stiff`)."""
+        fixed = self.fixed_areas(bc)
+
+        def rhs(m, s):
+            dm, mdot = self.rhs(m, bc, s, fixed)
+            return dm, np.array([mdot[0], mdot @ self._into_cc])
+
+        # absolute tolerance: the mass of each vessel at 0.1 bar
+        atol = 1e4 * self.V / (R_GAS * self.temperatures(bc.T_land))
+        m, q, h = stiff.integrate(rhs, state.m, H, state.h_sub, atol, self.RTOL)
+        return NetworkState(m, state.m_from_cyl + q[0], state.m_to_cc + q[1], h)
