@@ -20,10 +20,28 @@ def _theta_ramp():
     return np.array(list(zip(t, [0.0, 720.0])), dtype=[("time", float), ("theta", float)])
 
 
+def _cylinder_pressure():
+    """Two cycles of a diesel cylinder pressure at 1 deg (the default EngineCycle)."""
+    from ringfmu.physics import engine_cycle as ec
+    from ringfmu.physics import kinematics as k
+
+    geom = k.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
+    table = ec.wiebe_cycle(geom, ec.WiebeSettings(speed=2000 * np.pi / 30, p_intake=2.2e5,
+                                                  p_exhaust=2.4e5, theta_soc=352.0,
+                                                  duration=55.0, q_fuel=3000.0))
+    theta = np.arange(0.0, 1441.0)
+    p = [table.state(t % 720.0)[0] for t in theta]
+    T = [table.state(t % 720.0)[1] for t in theta]
+    return np.array(list(zip(theta * CYCLE_S / 720.0, p, T)),
+                    dtype=[("time", float), ("p_cyl", float), ("T_cyl", float)])
+
+
 #: unit -> keyword arguments of simulate_fmu
 CASES = {
     "CrankKinematics": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720),
     "EngineCycle": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_theta_ramp()),
+    "GasNetwork": dict(stop_time=2 * CYCLE_S, output_interval=CYCLE_S / 720,
+                       input=_cylinder_pressure()),
 }
 
 

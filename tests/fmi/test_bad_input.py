@@ -103,3 +103,55 @@ def test_unreachable_peak_pressure_is_refused(cycle):
     cycle.fmu.enterInitializationMode()
     assert _error_status(cycle.fmu.exitInitializationMode) == 3
     assert any("p_max_target" in m and "motored peak" in m for m in cycle.errors())
+
+
+@pytest.fixture
+def network(fmu_dir, tmp_path):
+    h = Host(fmu_dir / "GasNetwork.fmu", tmp_path)
+    yield h
+    h.close()
+
+
+def test_groove_without_volume_behind_the_ring_fails_initialization(network):
+    network.set(groove_depth1=1e-3)  # ring 1 is 3.4 mm wide
+    network.fmu.enterInitializationMode()
+    assert _error_status(network.fmu.exitInitializationMode) == 3
+    assert any("groove_depth1 = 0.001 m leaves no volume behind ring 1" in m for m in network.errors())
+
+
+@pytest.mark.parametrize("values, text", [
+    (dict(end_gap2=-1e-4), "end_gap2 = -0.0001 m is outside the valid range [0, 0.01] m"),
+    (dict(drain_area=-1e-6), "drain_area = -1e-06 m2 is outside"),
+])
+def test_negative_areas_are_refused(network, values, text):
+    assert _error_status(lambda: network.set(**values)) == 3
+    assert any(text in m for m in network.errors()), network.errors()
+
+
+@pytest.mark.parametrize("value, text", [(math.nan, "p_cyl = nan is not finite"),
+                                         (-2e5, "p_cyl = -200000 Pa is outside")])
+def test_bad_cylinder_pressure_is_refused(network, value, text):
+    network.initialize()
+    assert _error_status(lambda: network.set(p_cyl=value)) == 3
+    assert any(text in m for m in network.errors())
+    network.fmu.doStep(0.0, 1e-4)
+    assert network.get("p_land2") == pytest.approx(1e5, rel=1e-5)
+
+
+def test_crankcase_above_cylinder_for_a_whole_cycle_is_an_error(network):
+    network.initialize(p_cc=2e5, p_cyl=1e5)
+    h, t = 1.0 / 12000.0, 0.0  # 1 deg at 2000 rpm
+    with pytest.raises(FMICallException):
+        for _ in range(800):
+            network.fmu.doStep(t, h)
+            t += h
+    assert 0.059 < t < 0.0601  # refused once the reversed pressure lasted one cycle
+    assert any("p_cc = 200000 Pa has stayed above p_cyl for a whole engine cycle" in m
+               for m in network.errors())
+
+
+def test_ring_lift_beyond_the_groove_is_refused(network):
+    network.initialize(lift1=0.25e-3)  # clearance1 = 0.2 mm
+    with pytest.raises(FMICallException):
+        network.fmu.doStep(0.0, 1e-4)
+    assert any("lift1 = 0.00025 m" in m and "clearance1 = 0.0002 m" in m for m in network.errors())

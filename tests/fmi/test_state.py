@@ -1,4 +1,6 @@
 """FMU state: get/step/set/step is bit-identical, serialisation round-trips, reset."""
+import math
+
 import pytest
 
 from ringfmu.fmi.catalog import UNITS
@@ -11,6 +13,8 @@ H = 1.0 / 12000.0  # 1 deg at 2000 rpm
 def _drive(host, name, k):
     if name == "EngineCycle":
         host.set(theta=(k * 7.0) % 720.0)
+    elif name == "GasNetwork":
+        host.set(p_cyl=1e5 + 60e5 * math.exp(-((k - 35) / 8.0) ** 2))
 
 
 @pytest.mark.parametrize("name", sorted(UNITS))

@@ -256,6 +256,7 @@ class GasNetwork:
     """Right-hand side and stepping of the ring-pack gas network."""
 
     RTOL = 1e-6
+    ATOL_PA = 1000.0  # [Pa]: 10 mbar; land pressures matter from 0.1 bar up
 
     def __init__(self, geom: PackGeometry):
         self.geom = geom
@@ -333,7 +334,7 @@ class GasNetwork:
             dm, mdot = self.rhs(m, bc, s, fixed)
             return dm, np.array([mdot[0], mdot @ self._into_cc])
 
-        # absolute tolerance: the mass of each vessel at 0.1 bar
-        atol = 1e4 * self.V / (R_GAS * self.temperatures(bc.T_land))
+        # absolute tolerance: the mass of each vessel at ATOL_PA
+        atol = self.ATOL_PA * self.V / (R_GAS * self.temperatures(bc.T_land))
         m, q, h = stiff.integrate(rhs, state.m, H, state.h_sub, atol, self.RTOL)
         return NetworkState(m, state.m_from_cyl + q[0], state.m_to_cc + q[1], h)
