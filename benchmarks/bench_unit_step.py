@@ -1,12 +1,12 @@
-"""Cost of one communication step of a unit through FMI (fmpy low-level) against the
-same work in-process, measured in one run and reported as ratios.
+"""Cost of one communication step (0.5 deg at 2000 rpm) of each unit through FMI (fmpy
+low-level API) against the same work in-process, measured in one run, as ratios.
 
     python benchmarks/bench_unit_step.py [--steps N]
 
-Three timings per unit, each the best of several repeats:
+Per unit, each the best of several repeats:
   physics  - the physics functions called directly (the in-process reference);
   slave    - the slave object's FMI methods called from Python (no binary, no ctypes);
-  fmi      - fmpy FMU2Slave: setReal(inputs) + doStep + getReal(outputs) per step.
+  fmi      - fmpy FMU2Slave: setReal(driven inputs) + doStep + getReal(all Real outputs).
 """
 from __future__ import annotations
 
@@ -16,19 +16,37 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 from ringfmu.fmi.build import build
 from ringfmu.fmi.catalog import UNITS
 from ringfmu.physics import engine_cycle as ec
+from ringfmu.physics import gas_network as gn
 from ringfmu.physics import kinematics as k
 
-H = 1.0 / 24000.0  # 0.5 deg at 2000 rpm
+STEP_DEG = 0.5
 OMEGA = 2000 * math.pi / 30
+H = math.radians(STEP_DEG) / OMEGA
+GEOM = k.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
+TABLE = ec.wiebe_cycle(GEOM, ec.WiebeSettings(speed=OMEGA, p_intake=2.2e5, p_exhaust=2.4e5))
 
 
-def best(fn, steps, repeats=5):
+def theta(i):
+    return (i * STEP_DEG) % 720.0
+
+
+#: unit -> input name -> value at step i
+DRIVERS = {
+    "CrankKinematics": {"omega": lambda i: OMEGA},
+    "EngineCycle": {"theta": theta},
+    "GasNetwork": {"p_cyl": lambda i: TABLE.state(theta(i))[0],
+                   "T_cyl": lambda i: TABLE.state(theta(i))[1]},
+}
+
+
+def best(fn, steps, repeats=3):
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -37,35 +55,41 @@ def best(fn, steps, repeats=5):
     return min(times) / steps
 
 
-def physics_crank():
-    g = k.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
-    state = {"theta": 0.0}
+def physics_run(name):
+    """The unit's work per step, calling ringfmu.physics directly."""
+    if name == "CrankKinematics":
+        state = [0.0]
+
+        def run(n):
+            for _ in range(n):
+                state[0] = (state[0] + math.degrees(OMEGA * H)) % 720.0
+                x, v, a, b = k.piston_motion(GEOM, math.radians(state[0]), OMEGA)
+                k.cylinder_volume(GEOM, x)
+        return run
+    if name == "EngineCycle":
+        def run(n):
+            for i in range(n):
+                TABLE.state(theta(i))
+        return run
+    slave = UNITS["GasNetwork"](instance_name="geometry", resources=".")
+    slave.setup_experiment(0.0)
+    slave.enter_initialization_mode()
+    slave.exit_initialization_mode()
+    net, t_land = slave.net, slave._t_land()
+    st = [slave.state, TABLE.state(0.0)[0]]
 
     def run(n):
-        for _ in range(n):
-            state["theta"] = (state["theta"] + math.degrees(OMEGA * H)) % 720.0
-            x, v, a, b = k.piston_motion(g, math.radians(state["theta"]), OMEGA)
-            k.cylinder_volume(g, x)
+        for i in range(1, n + 1):
+            p, T = TABLE.state(theta(i))[:2]
+            bc = gn.Boundary(st[1], p, T, 1e5, t_land, np.zeros(3), np.zeros(3))
+            st[0] = net.step(st[0], H, bc)
+            net.pressures(st[0].m, t_land)
+            net.flows(st[0].m, bc)
+            st[1] = p
     return run
 
 
-def physics_cycle():
-    g = k.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
-    table = ec.wiebe_cycle(g, ec.WiebeSettings(speed=OMEGA))
-
-    def run(n):
-        th = 0.0
-        for _ in range(n):
-            th = (th + 0.5) % 720.0
-            table.state(th)
-    return run
-
-
-def _inputs(name, md):
-    return [v.valueReference for v in md.modelVariables if v.causality == "input"]
-
-
-def fmi_unit(path, workdir):
+def fmi_run(path, workdir):
     md = read_model_description(str(path))
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(path), unzipdir=workdir),
                     modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
@@ -73,55 +97,59 @@ def fmi_unit(path, workdir):
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
     fmu.exitInitializationMode()
-    ins = _inputs(path.stem, md)
+    by_name = {v.name: v.valueReference for v in md.modelVariables}
+    drivers = DRIVERS[path.stem]
+    ins = [by_name[n] for n in drivers]
     outs = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
-    state = {"t": 0.0, "theta": 0.0}
+    clock = [0]
 
     def run(n):
         for _ in range(n):
-            state["theta"] = (state["theta"] + 0.5) % 720.0
-            fmu.setReal(ins, [state["theta"] if path.stem == "EngineCycle" else OMEGA])
-            fmu.doStep(state["t"], H)
+            i = clock[0] = clock[0] + 1
+            fmu.setReal(ins, [f(i) for f in drivers.values()])
+            fmu.doStep((i - 1) * H, H)
             fmu.getReal(outs)
-            state["t"] += H
     return run, fmu
 
 
-def slave_unit(name):
+def slave_run(name):
     cls = UNITS[name]
     s = cls(instance_name="bench", resources=".")
     s.setup_experiment(0.0)
     s.enter_initialization_mode()
     s.exit_initialization_mode()
-    ins = [i for i, v in enumerate(cls.interface) if v.causality == "input"]
+    by_name = {v.name: i for i, v in enumerate(cls.interface)}
+    drivers = DRIVERS[name]
+    ins = [by_name[n] for n in drivers]
     outs = [i for i, v in enumerate(cls.interface) if v.causality == "output" and v.type is float]
-    state = {"t": 0.0, "theta": 0.0}
+    clock = [0]
 
     def run(n):
         for _ in range(n):
-            state["theta"] = (state["theta"] + 0.5) % 720.0
-            s.set_real(ins, [state["theta"] if name == "EngineCycle" else OMEGA])
-            s.do_step(state["t"], H)
+            i = clock[0] = clock[0] + 1
+            s.set_real(ins, [f(i) for f in drivers.values()])
+            s.do_step((i - 1) * H, H)
             s.get_real(outs)
-            state["t"] += H
     return run
 
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--steps", type=int, default=5000)
+    ap.add_argument("--steps", type=int, default=2000)
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         paths = build(Path(tmp) / "fmus")
+        print(f"one communication step of {STEP_DEG} deg at 2000 rpm, best of 3 x {args.steps} steps")
         print(f"{'unit':16s} {'physics':>10s} {'slave':>10s} {'fmi':>10s}  fmi/physics  fmi/slave")
-        for path, phys in zip(paths, (physics_crank(), physics_cycle())):
-            fmi_run, fmu = fmi_unit(path, str(Path(tmp) / path.stem))
-            t_phys = best(phys, args.steps)
-            t_slave = best(slave_unit(path.stem), args.steps)
-            t_fmi = best(fmi_run, args.steps)
+        for path in paths:
+            run, fmu = fmi_run(path, str(Path(tmp) / path.stem))
+            n = args.steps if path.stem != "GasNetwork" else max(args.steps // 10, 50)
+            t_phys = best(physics_run(path.stem), n)
+            t_slave = best(slave_run(path.stem), n)
+            t_fmi = best(run, n)
             fmu.terminate()
             fmu.freeInstance()
-            print(f"{path.stem:16s} {t_phys * 1e6:8.2f}us {t_slave * 1e6:8.2f}us {t_fmi * 1e6:8.2f}us"
+            print(f"{path.stem:16s} {t_phys * 1e6:8.1f}us {t_slave * 1e6:8.1f}us {t_fmi * 1e6:8.1f}us"
                   f"  {t_fmi / t_phys:10.2f}x {t_fmi / t_slave:9.2f}x")
 
 

@@ -39,12 +39,9 @@ def _simulate(args):
     result = cosim.run(sc, fmu_dir=args.dest, cycles=args.cycles, progress=not args.quiet)
     csv_path = results.write_csv(result, out / "timeseries.csv")
     png = results.plot_cycle(result, out / "cycle.png", title=sc.name)
-    cols = result["columns"]
-    if "EngineCycle.p_cyl" in cols:
-        i = int(cols["EngineCycle.p_cyl"].argmax())
-        print(f"peak cylinder pressure {cols['EngineCycle.p_cyl'][i] / 1e5:.1f} bar at "
-              f"{cols['CrankKinematics.theta'][i]:.1f} deg, IMEP "
-              f"{cols['EngineCycle.imep'][-1] / 1e5:.2f} bar")
+    print(f"{sc.name}, last of {args.cycles or sc.cycles} cycles:")
+    for line in results.summary(result):
+        print("  " + line)
     print(f"wrote {csv_path} and {png}")
     return 0
 

@@ -62,3 +62,24 @@ def test_unknown_scenario_variable_is_named(tmp_path):
     bad.write_text(DEFAULT.read_text().replace("T_wall = 450.0", "T_wal = 450.0"))
     with pytest.raises(ValueError, match="T_wal is no parameter or input of EngineCycle"):
         scenario.load(bad)
+
+
+def test_gas_network_through_fmi_equals_the_physics_in_process(run):
+    """Step the physics with the cylinder pressure the master fed the FMU: same pressures."""
+    from ringfmu.fmi.slaves.gas_network import GasNetwork
+    from ringfmu.physics import gas_network as gn
+
+    cols, _ = results.read_csv(run / "timeseries.csv")
+    slave = GasNetwork(instance_name="ref", resources=".")  # only to read the default pack
+    slave.setup_experiment(0.0)
+    slave.enter_initialization_mode()
+    slave.exit_initialization_mode()
+    net, state = slave.net, slave.state
+    t_land = np.array([slave.T_land1, slave.T_land2, slave.T_land3])
+    p_cyl, T_cyl = cols["EngineCycle.p_cyl"], cols["EngineCycle.T_gas"]
+    land2 = [net.pressures(state.m, t_land)[2]]
+    for i in range(1, len(p_cyl)):
+        bc = gn.Boundary(p_cyl[i - 1], p_cyl[i], T_cyl[i], 1e5, t_land, np.zeros(3), np.zeros(3))
+        state = net.step(state, cols["time"][i] - cols["time"][i - 1], bc)
+        land2.append(net.pressures(state.m, t_land)[2])
+    np.testing.assert_allclose(cols["GasNetwork.p_land2"], land2, rtol=1e-9)

@@ -45,8 +45,7 @@ def _open(name, path, workdir, start_values) -> Unit:
     variables = {v.name: v for v in md.modelVariables}
     for key, value in start_values.items():
         _set(fmu, variables[key], value)
-    fmu.enterInitializationMode()
-    fmu.exitInitializationMode()
+    fmu.enterInitializationMode()  # left in initialization mode: run() sets coupled inputs first
     outs = [v for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
     return Unit(name, fmu, variables, [v.name for v in outs], [v.valueReference for v in outs])
 
@@ -93,8 +92,9 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True):
             for (unit, name), value in latest.items():
                 columns[f"{unit}.{name}"][k] = value
 
-        for u in units:  # initial values, in coupling order
+        for u in units:  # initialization in coupling order: inputs from the units before
             push_inputs(u)
+            u.fmu.exitInitializationMode()
             read(u)
         record(0, 0.0)
         steps_per_cycle = int(round(720.0 / scenario.step_deg))

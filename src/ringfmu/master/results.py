@@ -36,22 +36,54 @@ def _display(values, unit, display):
     return values * factor + offset
 
 
+def last_cycle(theta):
+    """Slice of the last 720 deg of a run and its crank angle unwrapped from 0 [deg]."""
+    theta = np.unwrap(theta, period=720.0)
+    n = int(round(720.0 / np.median(np.diff(theta))))
+    last = slice(max(len(theta) - n - 1, 0), len(theta))
+    return last, theta[last] - 720.0 * np.round(theta[last][0] / 720.0)
+
+
+def summary(result) -> list[str]:
+    """Lines describing the last cycle: peak pressures and their angles, blow-by."""
+    cols = result["columns"]
+    last, th = last_cycle(cols["CrankKinematics.theta"])
+    lines = []
+    for key, label in (("EngineCycle.p_cyl", "cylinder"), ("GasNetwork.p_crown", "crown land"),
+                       ("GasNetwork.p_land2", "second land"), ("GasNetwork.p_land3", "third land")):
+        if key in cols:
+            i = int(np.argmax(cols[key][last]))
+            lines.append(f"peak {label} pressure {cols[key][last][i] / 1e5:8.2f} bar at "
+                         f"{th[i] % 720.0:6.1f} deg")
+    if "GasNetwork.blowby_std" in cols:
+        gap1 = cols["GasNetwork.mdot_gap1"][last]
+        lines.append(f"blow-by {np.mean(cols['GasNetwork.blowby_std'][last]) * 6e4:.2f} L/min "
+                     f"(standard conditions), {np.mean(cols['GasNetwork.blowby'][last]) * 3.6e6:.1f} g/h; "
+                     f"reverse flow in the top ring gap over {np.mean(gap1 < 0) * 720:.0f} deg")
+    if "EngineCycle.imep" in cols:
+        lines.append(f"IMEP {cols['EngineCycle.imep'][-1] / 1e5:.2f} bar")
+    return lines
+
+
 def plot_cycle(result, path, title="") -> Path:
-    """Cylinder pressure, gas temperature and piston motion over the last cycle."""
+    """Cylinder and land pressures, gas temperature and piston motion over the last cycle."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     cols = result["columns"]
-    theta = np.unwrap(cols["CrankKinematics.theta"], period=720.0)
-    n = int(round(720.0 / np.median(np.diff(theta))))
-    last = slice(max(len(theta) - n - 1, 0), len(theta))
-    th = theta[last] - 720.0 * np.round(theta[last][0] / 720.0)
+    last, th = last_cycle(cols["CrankKinematics.theta"])
     fig, axes = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
     if "EngineCycle.p_cyl" in cols:
-        axes[0].plot(th, _display(cols["EngineCycle.p_cyl"][last], "Pa", "bar"))
-        axes[0].set_ylabel("cylinder pressure [bar]")
+        axes[0].plot(th, _display(cols["EngineCycle.p_cyl"][last], "Pa", "bar"), label="cylinder")
+        for vessel in ("crown", "land2", "land3"):
+            key = f"GasNetwork.p_{vessel}"
+            if key in cols:
+                axes[0].plot(th, _display(cols[key][last], "Pa", "bar"), label=vessel)
+        axes[0].set_yscale("log")
+        axes[0].set_ylabel("pressure [bar]")
+        axes[0].legend(loc="upper right")
         axes[1].plot(th, cols["EngineCycle.T_gas"][last])
         axes[1].set_ylabel("gas temperature [K]")
     ax = axes[2]

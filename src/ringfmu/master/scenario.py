@@ -18,7 +18,11 @@ from ..fmi.si_units import to_si
 #: scenario name -> names of the FMU variables it sets
 ENGINE_ALIASES = {"speed": ("speed", "omega")}
 #: the coupling of the present units: (source unit, output, target unit, input)
-CONNECTIONS = (("CrankKinematics", "theta", "EngineCycle", "theta"),)
+CONNECTIONS = (
+    ("CrankKinematics", "theta", "EngineCycle", "theta"),
+    ("EngineCycle", "p_cyl", "GasNetwork", "p_cyl"),
+    ("EngineCycle", "T_gas", "GasNetwork", "T_cyl"),
+)
 
 
 @dataclass
