@@ -108,3 +108,39 @@ def test_non_physical_groove_is_reported():
     problems = gn.check_pack(bad)
     assert any("groove_depth1" in p for p in problems)
     assert gn.check_pack(PACK) == []
+
+
+def run_energy(cycle, factor=1.0, step_deg=1.0, cycles=2):
+    pack = gn.PackGeometry(**{**PACK.__dict__, "heat_transfer_factor": factor})
+    net = gn.GasNetwork(pack, energy=True)
+    state = net.initial_state(1e5, T_LAND)
+    H = np.radians(step_deg) / OMEGA
+    p_prev = cycle.state(0.0)[0]
+    rows, states = [], [state]
+    for i in range(int(cycles * 720 / step_deg)):
+        theta = (i + 1) * step_deg
+        p, T = cycle.state(theta % 720)[:2]
+        bc = gn.Boundary(p_prev, p, T, 1e5, T_LAND, np.zeros(3), np.zeros(3))
+        state = net.step(state, H, bc)
+        states.append(state)
+        p_prev = p
+        rows.append(net.state_pressures(state, T_LAND))
+    return np.array(rows), states, net
+
+
+def test_energy_option_conserves_mass_and_energy(cycle):
+    _, states, net = run_energy(cycle, cycles=1)
+    a, b = states[0], states[-1]
+    dU = b.U.sum() - a.U.sum()
+    flux = (b.e_from_cyl - a.e_from_cyl) - (b.e_to_cc - a.e_to_cc) - (b.q_wall - a.q_wall)
+    assert abs(dU - flux) <= 1e-9 * (b.e_to_cc - a.e_to_cc)
+    dm = b.m.sum() - a.m.sum()
+    assert abs(dm - ((b.m_from_cyl - a.m_from_cyl) - (b.m_to_cc - a.m_to_cc))) <= 1e-9 * b.m_to_cc
+
+
+def test_energy_option_tends_to_isothermal_with_strong_wall_heat_transfer(cycle):
+    iso = run(cycle, 1.0)[-720:, 1:7]
+    err = [np.max(np.abs(run_energy(cycle, factor=f)[0][-720:, 2] - iso[:, 2])) / iso[:, 2].max()
+           for f in (1.0, 1e2, 1e4)]
+    assert err[2] < 1e-3  # converges to isothermal ...
+    assert err[0] > err[1] > err[2]  # ... monotonically, and finite heat transfer matters

@@ -105,6 +105,9 @@ def model_description(cls, guid: str, generation_tool: str) -> bytes:
     """
     interface = cls.interface
     index = {v.name: i + 1 for i, v in enumerate(interface)}  # ScalarVariable index, 1-based
+    if len(index) != len(interface):
+        names = [v.name for v in interface]
+        raise ValueError(f"{cls.__name__} declares {sorted({n for n in names if names.count(n) > 1})} twice")
     for v in interface:
         for dep in v.depends:
             if dep not in index or interface[index[dep] - 1].causality != "input":

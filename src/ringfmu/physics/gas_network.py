@@ -14,7 +14,8 @@ crankcase):
     10 oil-ring drain      groove 3 -> crankcase   drain holes
 
 Flow: seed 001 Eq. 1 (:mod:`ringfmu.physics.orifice`).  Vessel state: isothermal at the
-local piston temperature, p = m R T / V (seed 001 Eq. 2, in its time-continuous form).
+local piston temperature, p = m R T / V (seed 001 Eq. 2, in its time-continuous form),
+or, as an option, an energy balance per vessel with wall heat transfer (seed 004 §2.2).
 Residual flow area of a flank (seed 001 Eq. 3): ``A = A0 exp(-p_F f_eps / 50 bar)``
 with A0 = pi D h_res and p_F the contact pressure of the ring on that flank, taken as
 the net axial gas pressure pressing it there (the paper gives the form, not h_res or
@@ -121,6 +122,8 @@ class PackGeometry:
         Temperature at which the end gaps are given [K].
     kappa : float
         Ratio of specific heats of the crevice gas [-].
+    heat_transfer_factor : float
+        Multiplier on the wall heat transfer of the energy option [-].
     """
 
     bore: float
@@ -138,6 +141,7 @@ class PackGeometry:
     T_liner: float = 420.0
     T_ref: float = 293.15
     kappa: float = 1.35
+    heat_transfer_factor: float = 1.0
 
 
 def ring_diameter(geom: PackGeometry, i: int) -> float:
@@ -244,22 +248,61 @@ class Boundary:
 
 @dataclass
 class NetworkState:
-    """Masses in the vessels and the cumulated boundary flows."""
+    """Masses (and internal energies) in the vessels and the cumulated boundary flows."""
 
     m: np.ndarray  # [kg] per vessel
     m_from_cyl: float = 0.0  # net mass that entered from the cylinder [kg]
     m_to_cc: float = 0.0  # mass that left into the crankcase (blow-by) [kg]
     h_sub: float = field(default=0.0)  # last accepted substep [s]
+    U: np.ndarray | None = None  # internal energy per vessel [J], energy option only
+    e_from_cyl: float = 0.0  # net enthalpy from the cylinder [J], energy option only
+    e_to_cc: float = 0.0  # enthalpy into the crankcase [J], energy option only
+    q_wall: float = 0.0  # heat given to the walls [J], energy option only
+
+
+def wall_heat_conductance(geom: PackGeometry, T) -> np.ndarray:
+    """h A of each vessel's walls [W/K] for the energy option (seed 004 §2.2).
+
+    Laminar flow between parallel plates at constant wall temperature, Nu = 7.54 on the
+    hydraulic diameter 2 * (channel width) (Shah & London 1978); gas conductivity of air,
+    k = 0.0241 (T / 273.15)^0.81 W/(m K) (power-law fit of tabulated data, 250-1000 K).
+    Walls: piston and liner along each land; groove root and ring back in each groove.
+    """
+    k_gas = 0.0241 * (np.asarray(T) / 273.15) ** 0.81
+    hA = np.empty(N_VESSELS)
+    B = geom.bore
+    for j, ring in enumerate(geom.rings):
+        c = geom.land_clearance[j]
+        hA[2 * j] = 7.54 * k_gas[2 * j] / (2.0 * c) * 2.0 * np.pi * B * geom.land_height[j]
+        back = ring.groove_depth + c - ring.width
+        root = B - 2.0 * (c + ring.groove_depth)
+        hA[2 * j + 1] = (7.54 * k_gas[2 * j + 1] / (2.0 * back)
+                         * 2.0 * np.pi * root * (ring.height + ring.clearance))
+    return hA * geom.heat_transfer_factor
 
 
 class GasNetwork:
-    """Right-hand side and stepping of the ring-pack gas network."""
+    """Right-hand side and stepping of the ring-pack gas network.
+
+    Parameters
+    ----------
+    geom : PackGeometry
+        Ring pack.
+    energy : bool
+        False (default): isothermal vessels at the piston temperatures (seed 001 Eq. 2).
+        True: each vessel's temperature follows its energy balance with enthalpy
+        fluxes of the orifice flows and wall heat transfer to the piston temperature
+        (seed 004 §2.2).
+    """
 
     RTOL = 1e-6
     ATOL_PA = 1000.0  # [Pa]: 10 mbar; land pressures matter from 0.1 bar up
 
-    def __init__(self, geom: PackGeometry):
+    def __init__(self, geom: PackGeometry, energy: bool = False):
         self.geom = geom
+        self.energy = energy
+        self.cv = R_GAS / (geom.kappa - 1.0)
+        self.cp = geom.kappa * self.cv
         self.V = vessel_volumes(geom)
         self.D = np.array([ring_diameter(geom, i) for i in range(3)])
         self.cd_flank = np.array([r.cd_flank for r in geom.rings])
@@ -280,8 +323,28 @@ class GasNetwork:
         return np.repeat(np.asarray(T_land, dtype=float), 2)
 
     def pressures(self, m, T_land) -> np.ndarray:
-        """Vessel pressures from masses, p = m R T / V [Pa]."""
+        """Vessel pressures of isothermal vessels from masses, p = m R T / V [Pa]."""
         return m * R_GAS * self.temperatures(T_land) / self.V
+
+    def initial_state(self, p, T_land) -> NetworkState:
+        """Every vessel at pressure p [Pa] and its piston temperature."""
+        T = self.temperatures(T_land)
+        m = p * self.V / (R_GAS * T)
+        return NetworkState(m, U=m * self.cv * T if self.energy else None)
+
+    def state_temperatures(self, state: NetworkState, T_land) -> np.ndarray:
+        """Vessel gas temperatures [K]."""
+        if state.U is None:
+            return self.temperatures(T_land)
+        return state.U / (state.m * self.cv)
+
+    def state_pressures(self, state: NetworkState, T_land) -> np.ndarray:
+        """Vessel pressures [Pa]."""
+        return state.m * R_GAS * self.state_temperatures(state, T_land) / self.V
+
+    def state_flows(self, state: NetworkState, bc: Boundary) -> np.ndarray:
+        """Orifice flows at the end of a step [kg/s]."""
+        return self.flows(state.m, bc, 1.0, T=self.state_temperatures(state, bc.T_land))
 
     def fixed_areas(self, bc: Boundary) -> np.ndarray:
         """Cd * A of every orifice without the flanks' residual areas [m^2]; constant in a step."""
@@ -308,9 +371,13 @@ class GasNetwork:
         area[_UPPER] += a0 * np.exp(-np.maximum(-net, 0.0) * g.f_eps / P_RESIDUAL_REF)
         return area
 
-    def flows(self, m, bc: Boundary, s: float = 1.0, fixed=None):
-        """Mass flow through every orifice, positive toward the crankcase [kg/s]."""
-        T = self.temperatures(bc.T_land)
+    def flows(self, m, bc: Boundary, s: float = 1.0, fixed=None, T=None, T_all_out=None):
+        """Mass flow through every orifice, positive toward the crankcase [kg/s].
+
+        ``T`` are the vessel temperatures (default: isothermal at the piston).
+        """
+        if T is None:
+            T = self.temperatures(bc.T_land)
         p_all = np.empty(N_VESSELS + 2)
         p_all[:N_VESSELS] = m * R_GAS * T / self.V
         p_all[CYL], p_all[CC] = bc.p_cyl(s), bc.p_cc
@@ -318,17 +385,34 @@ class GasNetwork:
         T_all[:N_VESSELS] = T
         T_all[CYL], T_all[CC] = bc.T_cyl, T[-1]
         area = self.areas(p_all, self.fixed_areas(bc) if fixed is None else fixed)
+        if T_all_out is not None:
+            T_all_out[:] = T_all
         return mass_flow(area, p_all[_FROM], T_all[_FROM], p_all[_TO], T_all[_TO], self.geom.kappa)
 
     def rhs(self, m, bc: Boundary, s: float, fixed=None):
-        """d m / dt of the vessels, and the flows [kg/s]."""
+        """d m / dt of isothermal vessels, and the flows [kg/s]."""
         mdot = self.flows(np.maximum(m, 0.0), bc, s, fixed)
         return self._inc @ mdot, mdot
+
+    def rhs_energy(self, y, bc: Boundary, s: float, fixed, T_wall):
+        """d(m, U)/dt with the energy balance; quadratures: mass and enthalpy in and out, wall heat."""
+        # Newton trial states may leave the physical range; the integrator rejects them
+        m, U = np.maximum(y[:N_VESSELS], 1e-30), np.maximum(y[N_VESSELS:], 1e-30)
+        T = U / (m * self.cv)
+        T_all = np.empty(N_VESSELS + 2)
+        mdot = self.flows(m, bc, s, fixed, T=T, T_all_out=T_all)
+        H = mdot * self.cp * np.where(mdot >= 0.0, T_all[_FROM], T_all[_TO])
+        q_wall = wall_heat_conductance(self.geom, T) * (T - T_wall)
+        dy = np.concatenate([self._inc @ mdot, self._inc @ H - q_wall])
+        quad = np.array([mdot[0], mdot @ self._into_cc, H[0], H @ self._into_cc, q_wall.sum()])
+        return dy, quad
 
     # -- time stepping ------------------------------------------------------------
     def step(self, state: NetworkState, H: float, bc: Boundary) -> NetworkState:
         """Advance by one communication step H [s] (adaptive SDIRK2, :mod:`.stiff`)."""
         fixed = self.fixed_areas(bc)
+        if state.U is not None:
+            return self._step_energy(state, H, bc, fixed)
 
         def rhs(m, s):
             dm, mdot = self.rhs(m, bc, s, fixed)
@@ -338,3 +422,13 @@ class GasNetwork:
         atol = self.ATOL_PA * self.V / (R_GAS * self.temperatures(bc.T_land))
         m, q, h = stiff.integrate(rhs, state.m, H, state.h_sub, atol, self.RTOL)
         return NetworkState(m, state.m_from_cyl + q[0], state.m_to_cc + q[1], h)
+
+    def _step_energy(self, state, H, bc, fixed):
+        T_wall = self.temperatures(bc.T_land)
+        atol_m = self.ATOL_PA * self.V / (R_GAS * T_wall)
+        atol = np.concatenate([atol_m, atol_m * self.cv * T_wall])
+        y, q, h = stiff.integrate(lambda y, s: self.rhs_energy(y, bc, s, fixed, T_wall),
+                                  np.concatenate([state.m, state.U]), H, state.h_sub, atol, self.RTOL)
+        return NetworkState(y[:N_VESSELS], state.m_from_cyl + q[0], state.m_to_cc + q[1], h,
+                            y[N_VESSELS:], state.e_from_cyl + q[2], state.e_to_cc + q[3],
+                            state.q_wall + q[4])

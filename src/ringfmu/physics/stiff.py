@@ -82,6 +82,8 @@ def _substep(rhs, y0, s0, ds, h, atol, rtol):
         s = s0 + c * ds
         for _ in range(8):
             G = Y - base - h * GAMMA * rhs(Y, s)[0]
+            if not np.all(np.isfinite(G)):
+                return None
             dY = np.linalg.solve(M, -G)
             Y = Y + dY
             if np.all(np.abs(dY) <= 1e-3 * (atol + rtol * np.abs(Y))):

@@ -72,6 +72,8 @@ _FLOW_INPUTS = ("p_cyl", "T_cyl", "p_cc", "lift1", "lift2", "lift3", "twist1", "
 def _outputs():
     out = [output(f"p_{name}", "Pa", f"Pressure of the {name} vessel", display_unit="bar",
                   depends=(f"T_land{1 + j // 2}",)) for j, name in enumerate(gn.VESSELS)]
+    out += [output(f"T_gas_{name}", "K", f"Gas temperature of the {name} vessel",
+                   depends=(f"T_land{1 + j // 2}",)) for j, name in enumerate(gn.VESSELS)]
     flow = dict(depends=_FLOW_INPUTS, display_unit="g/h")
     out.append(output("mdot_topland", "kg/s", "Flow cylinder -> crown land", **flow))
     for i in (1, 2, 3):
@@ -126,6 +128,11 @@ class GasNetwork(RingSlave):
         parameter("T_ref", 293.15, "K", "Temperature of the given end gaps", display_unit="degC",
                   min=200.0, max=400.0),
         parameter("kappa", 1.35, None, "Ratio of specific heats of the crevice gas", min=1.05, max=1.7),
+        parameter("energy_equation", False, None,
+                  "Vessel temperatures from an energy balance with wall heat transfer (seed 004) "
+                  "instead of isothermal at the piston temperature (seed 001)"),
+        parameter("heat_transfer_factor", 1.0, None, "Multiplier on the wall heat transfer "
+                  "(energy equation only)", min=1e-3, max=1e6),
         input_("p_cyl", 1.0e5, "Pa", "Cylinder pressure", display_unit="bar", min=1.0, max=1e9),
         input_("T_cyl", 800.0, "K", "Cylinder gas temperature", min=100.0, max=5000.0),
         input_("p_cc", 1.0e5, "Pa", "Crankcase pressure", display_unit="bar", min=1.0, max=1e8),
@@ -151,7 +158,8 @@ class GasNetwork(RingSlave):
             chamfer=trio("chamfer"), rings=rings, drain_area=self.drain_area,
             cd_topland=self.cd_topland, cd_drain=self.cd_drain, residual_gap=self.residual_gap,
             f_eps=self.f_eps, alpha_ring=self.alpha_ring, alpha_bore=self.alpha_bore,
-            T_liner=self.T_liner, T_ref=self.T_ref, kappa=self.kappa)
+            T_liner=self.T_liner, T_ref=self.T_ref, kappa=self.kappa,
+            heat_transfer_factor=self.heat_transfer_factor)
 
     def check_parameters(self):
         return gn.check_pack(self._geometry())
@@ -170,10 +178,8 @@ class GasNetwork(RingSlave):
 
     def setup(self):
         self.geom = self._geometry()
-        self.net = gn.GasNetwork(self.geom)
-        T = self.net.temperatures(self._t_land())
-        p0 = np.full(gn.N_VESSELS, self.p_cc)
-        self.state = gn.NetworkState(p0 * self.net.V / (gn.R_GAS * T))
+        self.net = gn.GasNetwork(self.geom, energy=self.energy_equation)
+        self.state = self.net.initial_state(self.p_cc, self._t_land())
         self._p_cyl_prev = self.p_cyl
         self._t_reversed = 0.0
 
@@ -211,10 +217,12 @@ class GasNetwork(RingSlave):
 
     def compute_outputs(self):
         bc = self._boundary(self.p_cyl)
-        p = self.net.pressures(self.state.m, bc.T_land)
-        for name, value in zip(gn.VESSELS, p):
-            setattr(self, f"p_{name}", float(value))
-        f = self.net.flows(self.state.m, bc)
+        p = self.net.state_pressures(self.state, bc.T_land)
+        T = self.net.state_temperatures(self.state, bc.T_land)
+        for name, pv, Tv in zip(gn.VESSELS, p, T):
+            setattr(self, f"p_{name}", float(pv))
+            setattr(self, f"T_gas_{name}", float(Tv))
+        f = self.net.state_flows(self.state, bc)
         self.mdot_topland = float(f[0])
         for i in range(3):
             setattr(self, f"mdot_upper{i + 1}", float(f[1 + 3 * i]))
