@@ -144,3 +144,25 @@ def test_energy_option_tends_to_isothermal_with_strong_wall_heat_transfer(cycle)
            for f in (1.0, 1e2, 1e4)]
     assert err[2] < 1e-3  # converges to isothermal ...
     assert err[0] > err[1] > err[2]  # ... monotonically, and finite heat transfer matters
+
+
+@pytest.mark.parametrize("rpm, step_deg", [(600, 2.0), (3000, 0.1)])
+def test_stable_over_the_range_of_speeds_and_steps(cycle, rpm, step_deg):
+    """Communication steps of 0.1-2 deg at 600-3000 rpm: positive, finite, mass balanced."""
+    net = gn.GasNetwork(PACK)
+    state = net.initial_state(1e5, T_LAND)
+    omega = rpm * np.pi / 30
+    H = np.radians(step_deg) / omega
+    p_prev = cycle.state(0.0)[0]
+    start = state
+    peak = 0.0
+    for i in range(int(round(720 / step_deg))):
+        p, T = cycle.state(((i + 1) * step_deg) % 720)[:2]
+        state = net.step(state, H, gn.Boundary(p_prev, p, T, 1e5, T_LAND, np.zeros(3), np.zeros(3)))
+        p_prev = p
+        pressures = net.state_pressures(state, T_LAND)
+        assert np.all(np.isfinite(pressures)) and np.all(pressures > 0.5e5)
+        peak = max(peak, pressures[2])
+    balance = (state.m.sum() - start.m.sum()) - (state.m_from_cyl - state.m_to_cc)
+    assert abs(balance) <= 1e-9 * state.m_to_cc
+    assert 1.5e5 < peak < cycle.p_max

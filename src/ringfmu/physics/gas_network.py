@@ -391,7 +391,8 @@ class GasNetwork:
 
     def rhs(self, m, bc: Boundary, s: float, fixed=None):
         """d m / dt of isothermal vessels, and the flows [kg/s]."""
-        mdot = self.flows(np.maximum(m, 0.0), bc, s, fixed)
+        # Newton trial states may leave the physical range; the integrator rejects them
+        mdot = self.flows(np.maximum(m, 1e-30), bc, s, fixed)
         return self._inc @ mdot, mdot
 
     def rhs_energy(self, y, bc: Boundary, s: float, fixed, T_wall):
