@@ -89,6 +89,19 @@ def physics_run(name):
     return run
 
 
+def stepper(set_real, do_step, get_real, ins, outs, drivers):
+    """A loop of n communication steps: set the driven inputs, step, get the outputs."""
+    clock = [0]
+
+    def run(n):
+        for _ in range(n):
+            i = clock[0] = clock[0] + 1
+            set_real(ins, [f(i) for f in drivers.values()])
+            do_step((i - 1) * H, H)
+            get_real(outs)
+    return run
+
+
 def fmi_run(path, workdir):
     md = read_model_description(str(path))
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(path), unzipdir=workdir),
@@ -99,17 +112,9 @@ def fmi_run(path, workdir):
     fmu.exitInitializationMode()
     by_name = {v.name: v.valueReference for v in md.modelVariables}
     drivers = DRIVERS[path.stem]
-    ins = [by_name[n] for n in drivers]
     outs = [v.valueReference for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
-    clock = [0]
-
-    def run(n):
-        for _ in range(n):
-            i = clock[0] = clock[0] + 1
-            fmu.setReal(ins, [f(i) for f in drivers.values()])
-            fmu.doStep((i - 1) * H, H)
-            fmu.getReal(outs)
-    return run, fmu
+    return stepper(fmu.setReal, fmu.doStep, fmu.getReal, [by_name[n] for n in drivers], outs,
+                   drivers), fmu
 
 
 def slave_run(name):
@@ -120,17 +125,8 @@ def slave_run(name):
     s.exit_initialization_mode()
     by_name = {v.name: i for i, v in enumerate(cls.interface)}
     drivers = DRIVERS[name]
-    ins = [by_name[n] for n in drivers]
     outs = [i for i, v in enumerate(cls.interface) if v.causality == "output" and v.type is float]
-    clock = [0]
-
-    def run(n):
-        for _ in range(n):
-            i = clock[0] = clock[0] + 1
-            s.set_real(ins, [f(i) for f in drivers.values()])
-            s.do_step((i - 1) * H, H)
-            s.get_real(outs)
-    return run
+    return stepper(s.set_real, s.do_step, s.get_real, [by_name[n] for n in drivers], outs, drivers)
 
 
 def main():

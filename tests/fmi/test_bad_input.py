@@ -9,17 +9,31 @@ from .host import Host
 
 
 @pytest.fixture
-def crank(fmu_dir, tmp_path):
-    h = Host(fmu_dir / "CrankKinematics.fmu", tmp_path)
-    yield h
-    h.close()
+def unit(fmu_dir, tmp_path):
+    """Opens FMUs by unit name; closes them after the test."""
+    hosts = []
+
+    def open_(name):
+        hosts.append(Host(fmu_dir / f"{name}.fmu", tmp_path))
+        return hosts[-1]
+    yield open_
+    for h in hosts:
+        h.close()
 
 
 @pytest.fixture
-def cycle(fmu_dir, tmp_path):
-    h = Host(fmu_dir / "EngineCycle.fmu", tmp_path)
-    yield h
-    h.close()
+def crank(unit):
+    return unit("CrankKinematics")
+
+
+@pytest.fixture
+def cycle(unit):
+    return unit("EngineCycle")
+
+
+@pytest.fixture
+def network(unit):
+    return unit("GasNetwork")
 
 
 def _error_status(call):
@@ -43,9 +57,9 @@ def test_rod_shorter_than_crank_radius_plus_offset_fails_initialization(crank):
 
 @pytest.mark.parametrize("speed, text", [(math.nan, "omega = nan is not finite"),
                                          (-10.0, "omega = -10 rad/s is outside")])
-def test_bad_speed_is_refused_and_nothing_computed_is_lost(crank, speed, text, fmu_dir, tmp_path):
+def test_bad_speed_is_refused_and_nothing_computed_is_lost(crank, unit, speed, text):
     crank.initialize()
-    ref = Host(fmu_dir / "CrankKinematics.fmu", tmp_path).initialize()
+    ref = unit("CrankKinematics").initialize()
     h = 1e-4
     for k in range(50):
         if k == 20:
@@ -54,7 +68,6 @@ def test_bad_speed_is_refused_and_nothing_computed_is_lost(crank, speed, text, f
         ref.fmu.doStep(k * h, h)
     assert any(text in m for m in crank.errors()), crank.messages
     assert crank.outputs() == ref.outputs()  # the rejected value changed nothing
-    ref.close()
 
 
 def test_parameter_after_initialization_and_step_before_it_are_refused(crank):
@@ -103,13 +116,6 @@ def test_unreachable_peak_pressure_is_refused(cycle):
     cycle.fmu.enterInitializationMode()
     assert _error_status(cycle.fmu.exitInitializationMode) == 3
     assert any("p_max_target" in m and "motored peak" in m for m in cycle.errors())
-
-
-@pytest.fixture
-def network(fmu_dir, tmp_path):
-    h = Host(fmu_dir / "GasNetwork.fmu", tmp_path)
-    yield h
-    h.close()
 
 
 def test_groove_without_volume_behind_the_ring_fails_initialization(network):
