@@ -166,3 +166,28 @@ def test_stable_over_the_range_of_speeds_and_steps(cycle, rpm, step_deg):
     balance = (state.m.sum() - start.m.sum()) - (state.m_from_cyl - state.m_to_cc)
     assert abs(balance) <= 1e-9 * state.m_to_cc
     assert 1.5e5 < peak < cycle.p_max
+
+
+def test_ring_lift_moves_volume_between_the_lands_and_opens_the_lower_flank(cycle):
+    V0 = gn.vessel_volumes(PACK)
+    V1 = gn.vessel_volumes(PACK, lift=(0.1e-3, 0.3e-3, 0.0))
+    flank = [np.pi * gn.ring_diameter(PACK, j) * PACK.rings[j].width for j in range(3)]
+    assert V1.sum() == pytest.approx(V0.sum(), rel=1e-14)  # rings 1 and 2 only shift gas space
+    assert V0[0] - V1[0] == pytest.approx(flank[0] * 0.1e-3, rel=1e-12)
+    assert V1[4] - V0[4] == pytest.approx(flank[1] * 0.3e-3, rel=1e-12)
+    np.testing.assert_array_equal(V0[[1, 3, 5]], V1[[1, 3, 5]])
+    # a top ring floating mid-groove opens a path over and under it: a higher second land;
+    # held on its upper flank it seals there and the second land sees about the seated case
+    net = gn.GasNetwork(PACK)
+    peaks = []
+    for lift1 in (0.0, 0.1e-3, 0.2e-3):
+        lift = np.array([lift1, 0.0, 0.0])
+        state, p_prev, peak = net.initial_state(1e5, T_LAND, lift), cycle.state(0.0)[0], 0.0
+        for i in range(720):
+            p, T = cycle.state(i + 1.0)[:2]
+            bc = gn.Boundary(p_prev, p, T, 1e5, T_LAND, lift, np.zeros(3))
+            state, p_prev = net.step(state, np.radians(1.0) / OMEGA, bc), p
+            peak = max(peak, net.state_pressures(state, T_LAND, lift)[2])
+        peaks.append(peak)
+    assert peaks[1] > 1.5 * peaks[0]
+    assert peaks[2] == pytest.approx(peaks[0], rel=0.05)

@@ -149,23 +149,29 @@ def ring_diameter(geom: PackGeometry, i: int) -> float:
     return geom.bore - geom.rings[i].width
 
 
-def vessel_volumes(geom: PackGeometry) -> np.ndarray:
-    """Gas volume of each vessel [m^3].
+def vessel_volumes(geom: PackGeometry, lift=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """Gas volume of each vessel [m^3] with the rings at the given lifts [m].
 
-    Lands: annulus of the land clearance over the land height plus the chamfers of
-    the two groove edges bounding it.  Grooves: the space behind the ring (groove
-    depth plus land clearance minus ring width) over the groove width, plus the flank
-    clearance beside the ring, which the ring only shifts between its two flanks.
+    Lands: annulus of the land clearance over the land height, the chamfers of the
+    groove edges bounding it, and the flank clearances open to it: the gap above each
+    ring below the land (clearance - lift) and the gap under the ring above it (lift).
+    Grooves: the space behind the ring (groove depth plus land clearance minus ring
+    width) over the groove width.  A lift moves volume between the lands around a
+    ring; with masses as the states, p = m R T / V(lift) follows it.
     """
     B = geom.bore
     V = np.empty(N_VESSELS)
     for j in range(3):
-        V[2 * j] = np.pi * B * (geom.land_clearance[j] * geom.land_height[j] + geom.chamfer[j] ** 2)
         ring = geom.rings[j]
+        V[2 * j] = np.pi * B * (geom.land_clearance[j] * geom.land_height[j] + geom.chamfer[j] ** 2)
         back = ring.groove_depth + geom.land_clearance[j] - ring.width
         root = B - 2.0 * (geom.land_clearance[j] + ring.groove_depth)
-        V[2 * j + 1] = (np.pi * (root + back) * back * (ring.height + ring.clearance)
-                        + np.pi * ring_diameter(geom, j) * ring.width * ring.clearance)
+        V[2 * j + 1] = np.pi * (root + back) * back * (ring.height + ring.clearance)
+    for j, ring in enumerate(geom.rings):
+        flank = np.pi * ring_diameter(geom, j) * ring.width
+        V[2 * j] += flank * (ring.clearance - lift[j])
+        if j < 2:
+            V[2 * j + 2] += flank * lift[j]
     return V
 
 
@@ -303,7 +309,7 @@ class GasNetwork:
         self.energy = energy
         self.cv = R_GAS / (geom.kappa - 1.0)
         self.cp = geom.kappa * self.cv
-        self.V = vessel_volumes(geom)
+        self.V = vessel_volumes(geom)  # rings seated on their lower flanks
         self.D = np.array([ring_diameter(geom, i) for i in range(3)])
         self.cd_flank = np.array([r.cd_flank for r in geom.rings])
         self.cd_gap = np.array([r.cd_gap for r in geom.rings])
@@ -322,14 +328,18 @@ class GasNetwork:
         """Vessel temperatures: each land and the groove below it at its piston temperature."""
         return np.repeat(np.asarray(T_land, dtype=float), 2)
 
-    def pressures(self, m, T_land) -> np.ndarray:
-        """Vessel pressures of isothermal vessels from masses, p = m R T / V [Pa]."""
-        return m * R_GAS * self.temperatures(T_land) / self.V
+    def volumes(self, lift) -> np.ndarray:
+        """Vessel volumes at the given ring lifts [m^3]."""
+        return vessel_volumes(self.geom, lift)
 
-    def initial_state(self, p, T_land) -> NetworkState:
-        """Every vessel at pressure p [Pa] and its piston temperature."""
+    def pressures(self, m, T_land, lift=(0.0, 0.0, 0.0)) -> np.ndarray:
+        """Vessel pressures of isothermal vessels from masses, p = m R T / V [Pa]."""
+        return m * R_GAS * self.temperatures(T_land) / self.volumes(lift)
+
+    def initial_state(self, p, T_land, lift=(0.0, 0.0, 0.0)) -> NetworkState:
+        """Every vessel at pressure p [Pa] and its piston temperature, rings at ``lift``."""
         T = self.temperatures(T_land)
-        m = p * self.V / (R_GAS * T)
+        m = p * self.volumes(lift) / (R_GAS * T)
         return NetworkState(m, U=m * self.cv * T if self.energy else None)
 
     def state_temperatures(self, state: NetworkState, T_land) -> np.ndarray:
@@ -338,9 +348,9 @@ class GasNetwork:
             return self.temperatures(T_land)
         return state.U / (state.m * self.cv)
 
-    def state_pressures(self, state: NetworkState, T_land) -> np.ndarray:
+    def state_pressures(self, state: NetworkState, T_land, lift=(0.0, 0.0, 0.0)) -> np.ndarray:
         """Vessel pressures [Pa]."""
-        return state.m * R_GAS * self.state_temperatures(state, T_land) / self.V
+        return state.m * R_GAS * self.state_temperatures(state, T_land) / self.volumes(lift)
 
     def state_flows(self, state: NetworkState, bc: Boundary) -> np.ndarray:
         """Orifice flows at the end of a step [kg/s]."""
@@ -371,15 +381,18 @@ class GasNetwork:
         area[_UPPER] += a0 * np.exp(-np.maximum(-net, 0.0) * g.f_eps / P_RESIDUAL_REF)
         return area
 
-    def flows(self, m, bc: Boundary, s: float = 1.0, fixed=None, T=None, T_all_out=None):
+    def flows(self, m, bc: Boundary, s: float = 1.0, fixed=None, T=None, T_all_out=None, V=None):
         """Mass flow through every orifice, positive toward the crankcase [kg/s].
 
-        ``T`` are the vessel temperatures (default: isothermal at the piston).
+        ``T`` are the vessel temperatures (default: isothermal at the piston), ``V`` the
+        volumes (default: at the lifts of ``bc``).
         """
         if T is None:
             T = self.temperatures(bc.T_land)
+        if V is None:
+            V = self.volumes(bc.lift)
         p_all = np.empty(N_VESSELS + 2)
-        p_all[:N_VESSELS] = m * R_GAS * T / self.V
+        p_all[:N_VESSELS] = m * R_GAS * T / V
         p_all[CYL], p_all[CC] = bc.p_cyl(s), bc.p_cc
         T_all = np.empty(N_VESSELS + 2)
         T_all[:N_VESSELS] = T
@@ -389,19 +402,19 @@ class GasNetwork:
             T_all_out[:] = T_all
         return mass_flow(area, p_all[_FROM], T_all[_FROM], p_all[_TO], T_all[_TO], self.geom.kappa)
 
-    def rhs(self, m, bc: Boundary, s: float, fixed=None):
+    def rhs(self, m, bc: Boundary, s: float, fixed=None, V=None):
         """d m / dt of isothermal vessels, and the flows [kg/s]."""
         # Newton trial states may leave the physical range; the integrator rejects them
-        mdot = self.flows(np.maximum(m, 1e-30), bc, s, fixed)
+        mdot = self.flows(np.maximum(m, 1e-30), bc, s, fixed, V=V)
         return self._inc @ mdot, mdot
 
-    def rhs_energy(self, y, bc: Boundary, s: float, fixed, T_wall):
+    def rhs_energy(self, y, bc: Boundary, s: float, fixed, T_wall, V):
         """d(m, U)/dt with the energy balance; quadratures: mass and enthalpy in and out, wall heat."""
         # Newton trial states may leave the physical range; the integrator rejects them
         m, U = np.maximum(y[:N_VESSELS], 1e-30), np.maximum(y[N_VESSELS:], 1e-30)
         T = U / (m * self.cv)
         T_all = np.empty(N_VESSELS + 2)
-        mdot = self.flows(m, bc, s, fixed, T=T, T_all_out=T_all)
+        mdot = self.flows(m, bc, s, fixed, T=T, T_all_out=T_all, V=V)
         H = mdot * self.cp * np.where(mdot >= 0.0, T_all[_FROM], T_all[_TO])
         q_wall = wall_heat_conductance(self.geom, T) * (T - T_wall)
         dy = np.concatenate([self._inc @ mdot, self._inc @ H - q_wall])
@@ -412,23 +425,24 @@ class GasNetwork:
     def step(self, state: NetworkState, H: float, bc: Boundary) -> NetworkState:
         """Advance by one communication step H [s] (adaptive SDIRK2, :mod:`.stiff`)."""
         fixed = self.fixed_areas(bc)
+        V = self.volumes(bc.lift)
         if state.U is not None:
-            return self._step_energy(state, H, bc, fixed)
+            return self._step_energy(state, H, bc, fixed, V)
 
         def rhs(m, s):
-            dm, mdot = self.rhs(m, bc, s, fixed)
+            dm, mdot = self.rhs(m, bc, s, fixed, V)
             return dm, np.array([mdot[0], mdot @ self._into_cc])
 
         # absolute tolerance: the mass of each vessel at ATOL_PA
-        atol = self.ATOL_PA * self.V / (R_GAS * self.temperatures(bc.T_land))
+        atol = self.ATOL_PA * V / (R_GAS * self.temperatures(bc.T_land))
         m, q, h = stiff.integrate(rhs, state.m, H, state.h_sub, atol, self.RTOL)
         return NetworkState(m, state.m_from_cyl + q[0], state.m_to_cc + q[1], h)
 
-    def _step_energy(self, state, H, bc, fixed):
+    def _step_energy(self, state, H, bc, fixed, V):
         T_wall = self.temperatures(bc.T_land)
-        atol_m = self.ATOL_PA * self.V / (R_GAS * T_wall)
+        atol_m = self.ATOL_PA * V / (R_GAS * T_wall)
         atol = np.concatenate([atol_m, atol_m * self.cv * T_wall])
-        y, q, h = stiff.integrate(lambda y, s: self.rhs_energy(y, bc, s, fixed, T_wall),
+        y, q, h = stiff.integrate(lambda y, s: self.rhs_energy(y, bc, s, fixed, T_wall, V),
                                   np.concatenate([state.m, state.U]), H, state.h_sub, atol, self.RTOL)
         return NetworkState(y[:N_VESSELS], state.m_from_cyl + q[0], state.m_to_cc + q[1], h,
                             y[N_VESSELS:], state.e_from_cyl + q[2], state.e_to_cc + q[3],

@@ -179,7 +179,7 @@ class GasNetwork(RingSlave):
     def setup(self):
         self.geom = self._geometry()
         self.net = gn.GasNetwork(self.geom, energy=self.energy_equation)
-        self.state = self.net.initial_state(self.p_cc, self._t_land())
+        self.state = self.net.initial_state(self.p_cc, self._t_land(), self._lifts())
         self._p_cyl_prev = self.p_cyl
         self._t_reversed = 0.0
 
@@ -217,7 +217,7 @@ class GasNetwork(RingSlave):
 
     def compute_outputs(self):
         bc = self._boundary(self.p_cyl)
-        p = self.net.state_pressures(self.state, bc.T_land)
+        p = self.net.state_pressures(self.state, bc.T_land, bc.lift)
         T = self.net.state_temperatures(self.state, bc.T_land)
         for name, pv, Tv in zip(gn.VESSELS, p, T):
             setattr(self, f"p_{name}", float(pv))
