@@ -2,5 +2,6 @@
 from .slaves.crank_kinematics import CrankKinematics
 from .slaves.engine_cycle import EngineCycle
 from .slaves.gas_network import GasNetwork
+from .slaves.ring_dynamics import RingDynamics
 
-UNITS = {cls.__name__: cls for cls in (CrankKinematics, EngineCycle, GasNetwork)}
+UNITS = {cls.__name__: cls for cls in (CrankKinematics, EngineCycle, GasNetwork, RingDynamics)}

@@ -29,6 +29,7 @@ UNITS: dict[str, Unit] = {
     "m3/s": Unit({"m": 3, "s": -1}, display={"L/min": (6e4, 0.0)}),
     "s": Unit({"s": 1}, display={"ms": (1e3, 0.0)}),
     "kg": Unit({"kg": 1}, display={"g": (1e3, 0.0)}),
+    "kg/m3": Unit({"kg": 1, "m": -3}),
     "K": Unit({"K": 1}, display={"degC": (1.0, -273.15)}),
     "Pa": Unit({"kg": 1, "m": -1, "s": -2}, display={"bar": (1e-5, 0.0), "MPa": (1e-6, 0.0),
                                                      "kPa": (1e-3, 0.0)}),

@@ -1,0 +1,183 @@
+"""Conformability of a ring to a distorted bore: a curved-beam finite-element model.
+
+Seed 000 §3.1 (the 3D ring dynamics model behind the MIT digital twin: a curved beam
+of finite elements closed from its free shape into the bore, with ring-liner contact).
+Here the in-plane part that decides the local ring-liner clearance is modelled:
+
+* the ring is a thin, inextensible curved beam of neutral radius r with free ends at
+  its gap; its radial displacement u(phi) from the nominal bore radius R0 has the
+  bending energy ``U = E I / (2 r^3) * integral (w'' + w)^2 dphi`` with
+  ``w = u - u_free`` (thin-ring theory, e.g. Timoshenko, Strength of Materials II);
+  C1 Hermite cubic elements in phi discretise it;
+* the free shape is the constant-pressure shape: the shape that, closed into a round
+  bore, presses on it with the uniform line load 2 F_t / B (tangential force F_t);
+* the bore radius is ``R0 + sum_n A_n cos(n (phi - phase_n))`` (distortion orders);
+* ring-liner contact is unilateral: u <= bore(phi) - R0 at every node, with a contact
+  line load >= 0 where it is closed; a uniform outward gas load q (back pressure minus
+  face pressure) adds to it.  The contact problem is solved
+  as a bounded least-squares problem by scipy's BVLS (Stark & Parker 1995), an active
+set method exact for this quadratic program.
+
+Angles phi are measured around the bore from the thrust side (DESIGN.md); the ring
+gap sits at ``gap_angle``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import solve_triangular
+from scipy.optimize import lsq_linear
+
+_GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(4)
+
+
+@dataclass(frozen=True)
+class BeamRing:
+    """A ring as a curved beam.
+
+    Parameters
+    ----------
+    bore : float
+        Nominal bore diameter, 2 R0 [m].
+    height, width : float
+        Axial height and radial width of the ring [m].
+    youngs_modulus : float
+        E [Pa].
+    tangential_force : float
+        F_t of the constant-pressure free shape [N].
+    gap_angle : float
+        Position of the ring gap around the bore [rad].
+    n_elements : int
+        Elements around the ring.
+    """
+
+    bore: float
+    height: float
+    width: float
+    youngs_modulus: float
+    tangential_force: float
+    gap_angle: float = 0.0
+    n_elements: int = 72
+
+    @property
+    def radius(self) -> float:
+        """Neutral-axis radius r [m]."""
+        return 0.5 * (self.bore - self.width)
+
+    @property
+    def bending_stiffness(self) -> float:
+        """E I of in-plane bending [N m^2], I = h w^3 / 12."""
+        return self.youngs_modulus * self.height * self.width**3 / 12.0
+
+    @property
+    def nominal_load(self) -> float:
+        """Uniform line load of the closed ring on a round bore, 2 F_t / B [N/m]."""
+        return 2.0 * self.tangential_force / self.bore
+
+
+def _hermite(xi, length):
+    """Values, and second derivatives in phi, of the four Hermite shape functions."""
+    N = np.array([1 - 3 * xi**2 + 2 * xi**3, length * (xi - 2 * xi**2 + xi**3),
+                  3 * xi**2 - 2 * xi**3, length * (-xi**2 + xi**3)])
+    d2 = np.array([-6 + 12 * xi, length * (-4 + 6 * xi), 6 - 12 * xi, length * (-2 + 6 * xi)]) / length**2
+    return N, d2
+
+
+class RingModel:
+    """Assembled curved-beam model of one ring (nodes from gap end to gap end)."""
+
+    def __init__(self, ring: BeamRing):
+        self.ring = ring
+        n = ring.n_elements
+        self.length = 2.0 * math.pi / n
+        # node k at local angle s_k = k * L from the gap end; bore angle = gap + s
+        self.s = np.arange(n + 1) * self.length
+        self.phi = (ring.gap_angle + self.s) % (2.0 * math.pi)
+        ndof = 2 * (n + 1)
+        K = np.zeros((ndof, ndof))
+        c = ring.bending_stiffness / ring.radius**3
+        for e in range(n):
+            dofs = slice(2 * e, 2 * e + 4)
+            ke = np.zeros((4, 4))
+            for x, w in zip(_GAUSS_X, _GAUSS_W):
+                N, d2 = _hermite(0.5 * (x + 1.0), self.length)
+                b = d2 + N
+                ke += c * np.outer(b, b) * 0.5 * w * self.length
+            K[dofs, dofs] += ke
+        self.K = K
+        self.u_dofs = np.arange(0, ndof, 2)
+        # line loads act on the outer face and are lumped on the nodes' displacement dofs
+        # (contact is enforced at the nodes, so a lumped load keeps a round bore exactly round)
+        self.share = np.full(n + 1, self.length * 0.5 * ring.bore)
+        self.share[[0, -1]] *= 0.5
+        self.f_unit = np.zeros(ndof)
+        self.f_unit[self.u_dofs] = self.share
+        # the two in-plane translations (u = cos, sin) have no bending energy; a very
+        # soft spring on every node (1e-9 of the bending scale) removes the singularity
+        self._reg = 1e-9 * c * self.length
+        self.K_reg = K + self._reg * np.diag(np.tile([1.0, 0.0], n + 1))
+        self._chol = np.linalg.cholesky(self.K_reg).T  # upper R with K_reg = R^T R
+        # free shape: K u_free = nominal load, translation-free (symmetric about the back)
+        self.u_free = np.linalg.lstsq(K, ring.nominal_load * self.f_unit, rcond=None)[0]
+        self.u_free = self._remove_translation(self.u_free)
+
+    def _remove_translation(self, u):
+        """Project out u = a cos(s - pi) + b sin(s - pi) from the nodal displacements."""
+        s = self.s - math.pi
+        basis = np.zeros((len(u), 2))
+        basis[self.u_dofs, 0], basis[self.u_dofs + 1, 0] = np.cos(s), -np.sin(s)
+        basis[self.u_dofs, 1], basis[self.u_dofs + 1, 1] = np.sin(s), np.cos(s)
+        coef = np.linalg.lstsq(basis[self.u_dofs], u[self.u_dofs], rcond=None)[0]
+        return u - basis @ coef
+
+    def free_gap_increase(self) -> float:
+        """Opening of the gap from the closed to the free shape, integral of u_free dphi
+        over the neutral axis (inextensible ring) [m]."""
+        u = self.u_free[self.u_dofs]
+        return float(np.sum(0.5 * (u[1:] + u[:-1])) * self.length)
+
+    def bore_offset(self, orders) -> np.ndarray:
+        """Bore radius minus R0 at the nodes [m] for distortion orders (n, amplitude, phase)."""
+        g = np.zeros(len(self.s))
+        for n, amp, phase in orders:
+            g += amp * np.cos(n * (self.phi - phase))
+        return g
+
+    def solve(self, orders=(), gas_load=0.0):
+        """Closed ring in the distorted bore under an extra uniform outward line load.
+
+        Parameters
+        ----------
+        orders : sequence of (int, float, float)
+            Bore distortion orders: order n, radial amplitude [m], phase [rad].
+        gas_load : float
+            Outward line load besides the ring's own tension [N/m].
+
+        Returns
+        -------
+        clearance : ndarray
+            Ring-liner clearance at the nodes [m] (>= 0).
+        contact : ndarray
+            Contact line load at the nodes [N/m] (>= 0).
+        """
+        g = self.bore_offset(orders)
+        f = self.K @ self.u_free + gas_load * self.f_unit
+        iu = self.u_dofs
+        # min 1/2 u^T K u - f^T u subject to u <= g at the nodes, written as the bounded
+        # least-squares problem min |R u - R^-T f|^2 (K = R^T R), solved exactly by BVLS
+        R = self._chol
+        upper = np.full(len(f), np.inf)
+        upper[iu] = g
+        b = solve_triangular(R, f, trans="T")
+        u = lsq_linear(R, b, bounds=(-np.inf, upper), method="bvls", tol=1e-14,
+                       lsmr_tol=None).x
+        lam = -(self.K_reg @ u - f)[iu]  # reaction of the liner, >= 0 where closed
+        closed = u[iu] >= g - 1e-9 * self.ring.width
+        return np.maximum(g - u[iu], 0.0), np.where(closed, np.maximum(lam, 0.0), 0.0) / self.share
+
+    def at(self, values, phi) -> float:
+        """Linear interpolation of nodal values at the bore angle phi [rad]."""
+        s = (phi - self.ring.gap_angle) % (2.0 * math.pi)
+        return float(np.interp(s, self.s, values))

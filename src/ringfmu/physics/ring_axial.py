@@ -1,0 +1,261 @@
+"""Axial motion, twist and radial face load of one ring in its groove (per unit circumference).
+
+Sources: seed 002 Eq. 4-8 and seed 004 Eq. 10-13 (force and moment balances of the
+ring cross-section), seed 001 §2.1 and seed 004 Fig. 4 (gas pressure on the flanks).
+
+Forces, positive toward the crankcase, per unit circumference [N/m]:
+
+* gas on the flanks: each flank sees a pressure varying linearly across the ring's
+  radial width w, from the groove (behind) pressure at the inner edge to the land
+  pressure at the outer edge, on the contact flank as on the open one, so
+  ``F_gas = w (p_above - p_below) / 2``;
+* inertia in the piston frame, ``m' (g - a_p)`` with m' = rho h w and a_p positive
+  toward the crankcase;
+* ring-liner friction (an input, positive toward the crankcase).
+
+Seated on a flank the ring stays while the groove reaction keeps its sign (seed 002
+Eq. 5, seed 004 Eq. 11); when it changes sign the ring lifts and moves by
+``m' d2x/dt2 = -F_down - F_squeeze`` (seed 002 Eq. 6, seed 004 Eq. 12), x the lift,
+until it reaches the other flank.  Oil on the flank it approaches damps the motion as
+a squeeze film between parallel plates, ``F = mu w^3 (dx/dt) / (gap + sigma)^3``
+(sigma, the flank roughness, bounds it at contact); the film it leaves cavitates and
+holds nothing back (half-Sommerfeld); the landing is inelastic.
+
+Twist about the centroid (seed 002 Eq. 7, seed 004 Eq. 13), positive when the inner
+edge turns up: moments of the flank gas distributions, +(p_above - p_behind) w^2/12
+and -(p_below - p_behind) w^2/12, of friction at the face, +F_fric w/2, and of the
+radial face load acting a distance e below the centroid, +F_radial e; on a seated ring
+the flank contact reacts up to R w / 2 of it.  theta = theta_0 + M / K with the
+torsional stiffness of seed 002 Eq. 8, K = E h^3 ln(D/d) / (3 (D + d)), and the
+groove geometry limits |theta| <= clearance / w.
+
+Radial face load (what the oil film and asperities carry above the gas pressure that
+varies linearly over the face from p_above to p_below): elastic tension 2 F_t / B plus
+the back pressure over the ring height minus the mean face gas pressure,
+``F_radial = 2 F_t / B + h (p_behind - (p_above + p_below) / 2)``.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+G = 9.80665
+LOWER, FREE, UPPER = -1, 0, 1
+
+
+@dataclass(frozen=True)
+class RingSection:
+    """Cross-section and material of a ring.
+
+    Parameters
+    ----------
+    bore : float
+        Cylinder bore, the ring's outer diameter in the bore [m].
+    height, width : float
+        Axial height h and radial width w [m].
+    clearance : float
+        Axial clearance in the groove [m].
+    density : float
+        Material density [kg/m^3].
+    youngs_modulus : float
+        Young's modulus E [Pa].
+    tangential_force : float
+        Tangential force F_t closing the ring to its nominal end gap [N].
+    pretwist : float
+        Static twist theta_0 of the free ring in the groove [rad].
+    face_offset : float
+        Axial distance of the face load centre below the centroid [m].
+    flank_viscosity : float
+        Viscosity of the oil on the flanks [Pa s]; 0 turns the squeeze damping off.
+    flank_roughness : float
+        Composite roughness of ring and groove flanks [m].
+    """
+
+    bore: float
+    height: float
+    width: float
+    clearance: float
+    density: float = 7300.0
+    youngs_modulus: float = 1.15e11
+    tangential_force: float = 15.0
+    pretwist: float = 0.0
+    face_offset: float = 0.0
+    flank_viscosity: float = 5e-3
+    flank_roughness: float = 1e-6
+
+    @property
+    def mass_per_length(self) -> float:
+        """m' [kg/m]."""
+        return self.density * self.height * self.width
+
+    @property
+    def torsional_stiffness(self) -> float:
+        """K of seed 002 Eq. 8 [N m / m per rad]."""
+        D, d = self.bore, self.bore - 2.0 * self.width
+        return self.youngs_modulus * self.height**3 * math.log(D / d) / (3.0 * (D + d))
+
+    @property
+    def tension_load(self) -> float:
+        """Elastic radial load of the closed ring per unit circumference, 2 F_t / B [N/m]."""
+        return 2.0 * self.tangential_force / self.bore
+
+
+def tangential_force_from_free_gap(youngs_modulus, height, width, bore, free_gap, end_gap):
+    """Tangential force of a thin curved beam closed from its free gap [N].
+
+    For the free shape that presses uniformly on a round bore, closing the gap by
+    m = free_gap - end_gap takes F_t = E I m / (3 pi r^3), I = h w^3 / 12, r the
+    radius of the neutral axis (thin curved beam; e.g. Prescott, Applied Elasticity).
+    """
+    r = 0.5 * (bore - width)
+    inertia = height * width**3 / 12.0
+    return youngs_modulus * inertia * (free_gap - end_gap) / (3.0 * math.pi * r**3)
+
+
+@dataclass
+class AxialState:
+    """Lift of the centroid from the lower-flank seat, its velocity, and the seat."""
+
+    x: float = 0.0
+    v: float = 0.0
+    seat: int = LOWER
+
+
+@dataclass(frozen=True)
+class Loads:
+    """What acts on the ring during a step."""
+
+    p_above: float
+    p_below: float
+    p_behind: float
+    a_piston: float
+    friction: float
+
+
+def axial_force(ring: RingSection, loads: Loads) -> float:
+    """Net axial force toward the crankcase without groove contact [N/m]."""
+    return (ring.width * (loads.p_above - loads.p_below) / 2.0
+            + ring.mass_per_length * (G - loads.a_piston) + loads.friction)
+
+
+def radial_load(ring: RingSection, loads: Loads) -> float:
+    """Radial face load the film and asperities carry [N/m]."""
+    return ring.tension_load + ring.height * (loads.p_behind - 0.5 * (loads.p_above + loads.p_below))
+
+
+def twist(ring: RingSection, loads: Loads, reaction: float):
+    """Twist angle [rad] and whether the groove limits it.
+
+    Parameters
+    ----------
+    ring : RingSection
+        The ring.
+    loads : Loads
+        Pressures, acceleration, friction.
+    reaction : float
+        Magnitude of the groove reaction of a seated ring, 0 when free [N/m].
+    """
+    w = ring.width
+    moment = ((loads.p_above - loads.p_behind) * w * w / 12.0
+              - (loads.p_below - loads.p_behind) * w * w / 12.0
+              + loads.friction * w / 2.0 + radial_load(ring, loads) * ring.face_offset)
+    excess = math.copysign(max(abs(moment) - abs(reaction) * w / 2.0, 0.0), moment)
+    theta = ring.pretwist + excess / ring.torsional_stiffness
+    limit = ring.clearance / w
+    if abs(theta) > limit:
+        return math.copysign(limit, theta), True
+    return theta, False
+
+
+def _squeeze_coefficient(ring: RingSection, x: float, v: float, lo: float, hi: float) -> float:
+    """Damping of the flank film the ring approaches; a separating film cavitates
+    (half-Sommerfeld condition) and pulls on the ring with nothing."""
+    s = ring.flank_roughness
+    gap = hi - x if v > 0.0 else x - lo
+    return ring.flank_viscosity * ring.width**3 / (gap + s) ** 3
+
+
+def advance(ring: RingSection, state: AxialState, H: float, loads: Loads, theta: float,
+            max_events: int = 100) -> AxialState:
+    """Advance the axial motion by H [s] with the loads held constant.
+
+    The lift range is [w|theta|/2, clearance - w|theta|/2]: a twisted ring rests on an
+    edge.  Free motion is integrated by the SDIRK2 scheme of :mod:`.stiff` (exact for
+    a constant force) in adaptive substeps; a flank is reached by refining the last
+    substep onto it (secant steps), then the ring is seated.
+    """
+    half = 0.5 * ring.width * abs(theta)
+    lo, hi = half, ring.clearance - half
+    m = ring.mass_per_length
+    F_down = axial_force(ring, loads)
+    x, v, seat = min(max(state.x, lo), hi), state.v, state.seat  # twist may move the seats
+    t, h = 0.0, H
+    for _ in range(10000):
+        if t >= H * (1.0 - 1e-12):
+            break
+        if seat == LOWER and F_down >= 0.0 or seat == UPPER and F_down <= 0.0:
+            x, v = (lo if seat == LOWER else hi), 0.0  # held: the reaction keeps its sign
+            break
+        seat = FREE
+        h = min(h, H - t)
+        x1, v1, err = _sdirk2(x, v, h, -F_down / m, ring, lo, hi)
+        if err > 1.0:
+            h *= max(0.2, 0.9 / math.sqrt(err))
+            continue
+        bound = lo if x1 < lo else hi if x1 > hi else None
+        if bound is not None:
+            if abs(x1 - bound) <= 1e-12 + 1e-9 * ring.clearance or h < 1e-15 * H:
+                t += h
+                x, v, seat = bound, 0.0, (LOWER if bound == lo else UPPER)  # inelastic landing
+                h = H
+                continue
+            h *= max(min((bound - x) / (x1 - x), 0.999), 1e-3)  # secant onto the flank
+            continue
+        x, v, t = x1, v1, t + h
+        h *= min(4.0, 0.9 / math.sqrt(max(err, 1e-10)))
+    else:
+        raise RuntimeError("ring axial motion: substep limit reached")
+    return AxialState(x, v, seat)
+
+
+def _sdirk2(x, v, h, accel, ring, lo, hi):
+    """One SDIRK2 step of x' = v, v' = accel - c(x) v / m'; returns x, v, error norm."""
+    from .stiff import GAMMA
+
+    m = ring.mass_per_length
+
+    def f(xx, vv):
+        c = (_squeeze_coefficient(ring, min(max(xx, lo), hi), vv, lo, hi)
+             if ring.flank_viscosity else 0.0)
+        return vv, accel - c * vv / m
+
+    def stage(bx, bv):
+        # solve (X, V) = (bx, bv) + h g f(X, V) by Newton with a finite-difference Jacobian
+        X, V = bx, bv
+        for _ in range(20):
+            fx, fv = f(X, V)
+            r1, r2 = X - bx - h * GAMMA * fx, V - bv - h * GAMMA * fv
+            dx = 1e-9 * max(ring.clearance, abs(X))
+            _, fv_x = f(X + dx, V)
+            dfv_dx = (fv_x - fv) / dx
+            dv = 1e-6 + 1e-6 * abs(V)
+            _, fv_v = f(X, V + dv)
+            dfv_dv = (fv_v - fv) / dv
+            a11, a12 = 1.0, -h * GAMMA
+            a21, a22 = -h * GAMMA * dfv_dx, 1.0 - h * GAMMA * dfv_dv
+            det = a11 * a22 - a12 * a21
+            ddx = (-r1 * a22 + r2 * a12) / det
+            ddv = (-r2 * a11 + r1 * a21) / det
+            X, V = X + ddx, V + ddv
+            if abs(ddx) < 1e-15 + 1e-12 * ring.clearance and abs(ddv) < 1e-12 * (1.0 + abs(V)):
+                break
+        return X, V, f(X, V)
+
+    X1, V1, k1 = stage(x, v)
+    X2, V2, k2 = stage(x + h * (1.0 - GAMMA) * k1[0], v + h * (1.0 - GAMMA) * k1[1])
+    x_new = x + h * ((1.0 - GAMMA) * k1[0] + GAMMA * k2[0])
+    v_new = v + h * ((1.0 - GAMMA) * k1[1] + GAMMA * k2[1])
+    ex = h * (1.0 - GAMMA) * (k1[0] - k2[0])
+    ev = h * (1.0 - GAMMA) * (k1[1] - k2[1])
+    err = max(abs(ex) / (1e-10 + 1e-6 * ring.clearance), abs(ev) / (1e-6 + 1e-6 * abs(v_new)))
+    return x_new, v_new, err

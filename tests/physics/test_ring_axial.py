@@ -1,0 +1,83 @@
+"""Ring axial motion and twist: seating, lift timing, twist stiffness (seed 002 Eq. 5-8)."""
+import math
+
+import pytest
+
+from ringfmu.physics import ring_axial as ra
+
+RING = ra.RingSection(bore=0.0954, height=2.5e-3, width=3.4e-3, clearance=0.2e-3,
+                      flank_viscosity=0.0)
+
+
+def loads(p_above=1e5, p_below=1e5, p_behind=1e5, a=0.0, friction=0.0):
+    return ra.Loads(p_above, p_below, p_behind, a, friction)
+
+
+def test_ring_under_a_downward_pressure_difference_stays_seated():
+    state = ra.AxialState()
+    for _ in range(50):
+        state = ra.advance(RING, state, 1e-4, loads(p_above=50e5, p_behind=50e5), 0.0)
+    assert (state.x, state.v, state.seat) == (0.0, 0.0, ra.LOWER)
+    # the reaction equals the net downward force, w dp / 2 + m' g
+    assert ra.axial_force(RING, loads(p_above=50e5)) == pytest.approx(
+        RING.width * 49e5 / 2 + RING.mass_per_length * ra.G)
+
+
+def test_reversed_net_force_lifts_the_ring_to_the_upper_flank():
+    state = ra.advance(RING, ra.AxialState(), 1e-3, loads(p_below=3e5), 0.0)
+    assert state.seat == ra.UPPER and state.x == pytest.approx(RING.clearance)
+    back = ra.advance(RING, state, 1e-3, loads(p_above=3e5), 0.0)
+    assert back.seat == ra.LOWER and back.x == 0.0
+
+
+def test_lift_timing_matches_a_mass_under_constant_force_between_stops():
+    # inertia alone: piston decelerating near TDC pulls the ring up, a_rel = a_p - g
+    a_p = 3000.0
+    lo = loads(a=a_p)
+    accel = -ra.axial_force(RING, lo) / RING.mass_per_length
+    assert accel == pytest.approx(a_p - ra.G)
+    t_hit = math.sqrt(2 * RING.clearance / accel)
+    mid = ra.advance(RING, ra.AxialState(), 0.5 * t_hit, lo, 0.0)
+    assert mid.seat == ra.FREE
+    assert mid.x == pytest.approx(0.5 * accel * (0.5 * t_hit) ** 2, rel=1e-9)
+    assert mid.v == pytest.approx(accel * 0.5 * t_hit, rel=1e-9)
+    before = ra.advance(RING, ra.AxialState(), 0.999 * t_hit, lo, 0.0)
+    after = ra.advance(RING, ra.AxialState(), 1.001 * t_hit, lo, 0.0)
+    assert before.seat == ra.FREE and after.seat == ra.UPPER
+
+
+def test_squeeze_film_delays_the_landing():
+    oily = ra.RingSection(**{**RING.__dict__, "flank_viscosity": 5e-3})
+    lo = loads(p_below=3e5)
+    dry_t = math.sqrt(2 * RING.clearance * RING.mass_per_length / -ra.axial_force(RING, lo))
+    state = ra.advance(oily, ra.AxialState(), 1.5 * dry_t, lo, 0.0)
+    assert state.seat == ra.FREE and 0.0 < state.x < RING.clearance
+
+
+def test_twist_under_a_pure_moment_follows_the_torsional_stiffness_of_eq_8():
+    E, h, w = RING.youngs_modulus, RING.height, RING.width
+    D, d = RING.bore, RING.bore - 2 * w
+    K = E * h**3 * math.log(D / d) / (3 * (D + d))
+    assert RING.torsional_stiffness == pytest.approx(K, rel=1e-14)
+    # a free ring with the groove pressure behind it: upper-flank moment dp w^2 / 12
+    dp = 2e5
+    theta, limited = ra.twist(RING, loads(p_above=1e5 + dp, p_below=1e5, p_behind=1e5), 0.0)
+    assert theta == pytest.approx(dp * w * w / 12 / K, rel=1e-12) and not limited
+    assert 0.5 < math.degrees(theta) * 60 < 30  # arc-minutes, as seed 002 Fig. 30
+    # seated, the flank contact reacts up to R w / 2 of it
+    theta_seated, _ = ra.twist(RING, loads(p_above=1e5 + dp), reaction=1e4)
+    assert theta_seated == 0.0
+    # the groove limits the twist to clearance / width
+    big, limited = ra.twist(RING, loads(p_above=1e9), 0.0)
+    assert limited and big == pytest.approx(RING.clearance / w)
+
+
+def test_pretwist_sign_is_kept():
+    for sign in (1, -1):
+        ring = ra.RingSection(**{**RING.__dict__, "pretwist": sign * 1e-3})
+        assert ra.twist(ring, loads(), 0.0)[0] == pytest.approx(sign * 1e-3)
+
+
+def test_radial_load_is_tension_plus_net_back_pressure():
+    L = ra.radial_load(RING, loads(p_above=80e5, p_below=10e5, p_behind=80e5))
+    assert L == pytest.approx(2 * RING.tangential_force / RING.bore + RING.height * 35e5)
