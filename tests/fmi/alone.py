@@ -36,12 +36,27 @@ def _cylinder_pressure():
                     dtype=[("time", float), ("p_cyl", float), ("T_cyl", float)])
 
 
+def _ring_loads():
+    """One cycle of loads on the top ring: cylinder pressure above and behind it, 2 bar
+    below, the piston acceleration of the default crank at 2000 rpm."""
+    from ringfmu.physics import kinematics as k
+
+    cyl = _cylinder_pressure()[:721]
+    geom = k.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
+    a_p = k.piston_motion(geom, np.radians(np.arange(0.0, 721.0)), 2000 * np.pi / 30)[2]
+    return np.array(list(zip(cyl["time"], cyl["p_cyl"], cyl["p_cyl"], np.full(721, 2e5), a_p)),
+                    dtype=[("time", float), ("p_above1", float), ("p_behind1", float),
+                           ("p_below1", float), ("a_p", float)])
+
+
 #: unit -> keyword arguments of simulate_fmu
 CASES = {
     "CrankKinematics": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720),
     "EngineCycle": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_theta_ramp()),
     "GasNetwork": dict(stop_time=2 * CYCLE_S, output_interval=CYCLE_S / 720,
                        input=_cylinder_pressure()),
+    "RingDynamics": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_ring_loads(),
+                         start_values={"dist_amp2": 12e-6, "dist_amp4": 2e-6}),
 }
 
 

@@ -161,3 +161,33 @@ def test_ring_lift_beyond_the_groove_is_refused(network):
     with pytest.raises(FMICallException):
         network.fmu.doStep(0.0, 1e-4)
     assert any("lift1 = 0.00025 m" in m and "clearance1 = 0.0002 m" in m for m in network.errors())
+
+
+@pytest.fixture
+def rings(unit):
+    return unit("RingDynamics")
+
+
+def test_ring_higher_than_its_groove_fails_initialization(rings):
+    rings.set(height2=2.4e-3)  # groove 2 is 2.3 mm wide
+    rings.fmu.enterInitializationMode()
+    assert _error_status(rings.fmu.exitInitializationMode) == 3
+    assert any("height2 = 0.0024 m does not fit groove_width2 = 0.0023 m" in m for m in rings.errors())
+
+
+@pytest.mark.parametrize("values, text", [
+    (dict(density1=-7300.0), "density1 = -7300 kg/m3 is outside the valid range"),
+    (dict(phi_gap2=400.0), "phi_gap2 = 400 deg is outside the valid range [0, 360] deg"),
+    (dict(height3=-1e-3), "height3 = -0.001 m is outside"),
+])
+def test_non_physical_ring_values_are_refused(rings, values, text):
+    assert _error_status(lambda: rings.set(**values)) == 3
+    assert any(text in m for m in rings.errors()), rings.errors()
+
+
+def test_distortion_the_groove_cannot_represent_is_refused(rings):
+    rings.set(dist_amp1=0.8e-3, dist_amp2=0.5e-3)
+    rings.fmu.enterInitializationMode()
+    assert _error_status(rings.fmu.exitInitializationMode) == 3
+    assert any("dist_amp1 = 0.0008 m" in m and "radial space behind the rings" in m
+               for m in rings.errors())

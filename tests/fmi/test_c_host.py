@@ -38,9 +38,9 @@ def _run(host_exe, fmu, workdir, steps, h, var, cycles=1):
 
 
 @pytest.mark.parametrize("name, var", [("CrankKinematics", "theta"), ("EngineCycle", "imep"),
-                                       ("GasNetwork", "p_land2")])
+                                       ("GasNetwork", "p_land2"), ("RingDynamics", "F_radial1")])
 def test_plain_c_host_loads_steps_and_frees_every_unit(host_exe, fmu_dir, tmp_path, name, var):
-    assert set(UNITS) == {"CrankKinematics", "EngineCycle", "GasNetwork"}  # add new units here
+    assert set(UNITS) == {"CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics"}
     proc = _run(host_exe, fmu_dir / f"{name}.fmu", tmp_path, 120, 1.0 / 12000.0, var, cycles=3)
     assert proc.returncode == 0, proc.stderr
     value = float(proc.stdout)
@@ -48,5 +48,7 @@ def test_plain_c_host_loads_steps_and_frees_every_unit(host_exe, fmu_dir, tmp_pa
         assert value == pytest.approx(120.0, abs=1e-9)
     elif name == "GasNetwork":  # default inputs: 1 bar everywhere stays 1 bar (to tolerance)
         assert value == pytest.approx(1e5, rel=1e-5)
+    elif name == "RingDynamics":  # no pressure difference: the tension load 2 F_t / B
+        assert value == pytest.approx(2 * 15.0 / 0.0954, rel=1e-12)
     else:
         assert math.isfinite(value) and 10e5 < value < 40e5
