@@ -65,11 +65,13 @@ def test_unknown_scenario_variable_is_named(tmp_path):
 
 
 def test_gas_network_through_fmi_equals_the_physics_in_process(run):
-    """Step the physics with the cylinder pressure the master fed the FMU: same pressures."""
+    """Step the physics with the cylinder pressure and ring positions the master fed the
+    FMU (ring positions of the step before: Gauss-Seidel order): same pressures."""
     from ringfmu.fmi.slaves.gas_network import GasNetwork
     from ringfmu.physics import gas_network as gn
 
     cols, _ = results.read_csv(run / "timeseries.csv")
+    sc = scenario.load(DEFAULT)
     slave = GasNetwork(instance_name="ref", resources=".")  # only to read the default pack
     slave.setup_experiment(0.0)
     slave.enter_initialization_mode()
@@ -78,8 +80,11 @@ def test_gas_network_through_fmi_equals_the_physics_in_process(run):
     t_land = np.array([slave.T_land1, slave.T_land2, slave.T_land3])
     p_cyl, T_cyl = cols["EngineCycle.p_cyl"], cols["EngineCycle.T_gas"]
     land2 = [net.pressures(state.m, t_land)[2]]
+    lift = np.column_stack([cols[f"RingDynamics.lift{j}"] for j in (1, 2, 3)])
+    twist = np.column_stack([cols[f"RingDynamics.twist{j}"] for j in (1, 2, 3)])
     for i in range(1, len(p_cyl)):
-        bc = gn.Boundary(p_cyl[i - 1], p_cyl[i], T_cyl[i], 1e5, t_land, np.zeros(3), np.zeros(3))
-        state = net.step(state, cols["time"][i] - cols["time"][i - 1], bc)
-        land2.append(net.pressures(state.m, t_land)[2])
-    np.testing.assert_allclose(cols["GasNetwork.p_land2"], land2, rtol=1e-9)
+        bc = gn.Boundary(p_cyl[i - 1], p_cyl[i], T_cyl[i], 1e5, t_land, lift[i - 1], twist[i - 1])
+        state = net.step(state, np.radians(sc.step_deg) / sc.speed, bc)  # the master's exact h
+        land2.append(net.state_pressures(state, t_land, lift[i - 1])[2])
+    # 1e-8: an adaptive substep decision may flip at rounding level (integrator rtol 1e-6)
+    np.testing.assert_allclose(cols["GasNetwork.p_land2"], land2, rtol=1e-8)

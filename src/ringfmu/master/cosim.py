@@ -83,8 +83,10 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True):
                 latest[(unit.name, name)] = value
 
         def push_inputs(unit):
+            # a unit later in the order has no value yet at initialization: the input
+            # keeps its start value until then
             for src, out, dst, vr in links:
-                if dst is unit:
+                if dst is unit and (src.name, out) in latest:
                     unit.fmu.setReal([vr], [latest[(src.name, out)]])
 
         def record(k, t):

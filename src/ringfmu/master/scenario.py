@@ -22,6 +22,12 @@ CONNECTIONS = (
     ("CrankKinematics", "theta", "EngineCycle", "theta"),
     ("EngineCycle", "p_cyl", "GasNetwork", "p_cyl"),
     ("EngineCycle", "T_gas", "GasNetwork", "T_cyl"),
+    ("CrankKinematics", "a_p", "RingDynamics", "a_p"),
+    *((("GasNetwork", f"p_{side}{i}", "RingDynamics", f"p_{side}{i}")
+       for i in (1, 2, 3) for side in ("above", "below", "behind"))),
+    # ring positions go back to the gas network: it uses them one step later (Gauss-Seidel)
+    *((("RingDynamics", f"{q}{i}", "GasNetwork", f"{q}{i}") for i in (1, 2, 3)
+       for q in ("lift", "twist"))),
 )
 
 
