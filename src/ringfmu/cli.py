@@ -61,8 +61,13 @@ def main(argv=None) -> int:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_simulate)
     args = parser.parse_args(argv)
+    from fmpy.fmi1 import FMICallException
+
     try:
         return args.func(args)
+    except FMICallException as err:
+        print(f"ringfmu: error: {err} (the unit's log above names the cause)", file=sys.stderr)
+        return 3
     except (ValueError, RuntimeError, FileNotFoundError) as err:
         print(f"ringfmu: error: {err}", file=sys.stderr)
         return 2

@@ -167,6 +167,23 @@ def twist(ring: RingSection, loads: Loads, reaction: float):
     return theta, False
 
 
+def lift_range(ring: RingSection, theta: float):
+    """Centroid lift on the lower and on the upper flank of a ring twisted by theta [m]."""
+    half = 0.5 * ring.width * abs(theta)
+    return half, ring.clearance - half
+
+
+def seat_position(ring: RingSection, state: AxialState, theta: float) -> float:
+    """Centroid lift of the state with the twist theta: on its flank when seated, else
+    inside the range that twist leaves [m]."""
+    lo, hi = lift_range(ring, theta)
+    if state.seat == LOWER:
+        return lo
+    if state.seat == UPPER:
+        return hi
+    return min(max(state.x, lo), hi)
+
+
 def _squeeze_coefficient(ring: RingSection, x: float, v: float, lo: float, hi: float) -> float:
     """Damping of the flank film the ring approaches; a separating film cavitates
     (half-Sommerfeld condition) and pulls on the ring with nothing."""
@@ -184,11 +201,10 @@ def advance(ring: RingSection, state: AxialState, H: float, loads: Loads, theta:
     a constant force) in adaptive substeps; a flank is reached by refining the last
     substep onto it (secant steps), then the ring is seated.
     """
-    half = 0.5 * ring.width * abs(theta)
-    lo, hi = half, ring.clearance - half
+    lo, hi = lift_range(ring, theta)
     m = ring.mass_per_length
     F_down = axial_force(ring, loads)
-    x, v, seat = min(max(state.x, lo), hi), state.v, state.seat  # twist may move the seats
+    x, v, seat = seat_position(ring, state, theta), state.v, state.seat  # twist moves the seats
     t, h = 0.0, H
     for _ in range(10000):
         if t >= H * (1.0 - 1e-12):

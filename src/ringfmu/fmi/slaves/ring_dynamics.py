@@ -98,8 +98,8 @@ def _io():
                        f"crankcase", min=-1e5, max=1e5)]
         loads = pres + ("a_p", f"F_fric{i}")
         outs += [
-            output(f"lift{i}", "m", f"Axial lift of ring {i}'s centroid from its lower flank",
-                   display_unit="um"),
+            output(f"lift{i}", "m", f"Axial lift of ring {i}'s centroid from its lower flank "
+                   f"(a twisted ring seats on an edge)", display_unit="um", depends=loads),
             output(f"velocity{i}", "m/s", f"Axial velocity of ring {i} in its groove"),
             output(f"seat{i}", None, f"Ring {i} on its lower flank (-1), free (0), upper flank (1)",
                    type_=int),
@@ -234,7 +234,7 @@ class RingDynamics(RingSlave):
             # groove reaction: + from the lower flank, - from the upper one, 0 when free
             reaction = ra.axial_force(sec, loads) if st.seat != ra.FREE else 0.0
             theta, limited = ra.twist(sec, loads, abs(reaction))
-            values = {"lift": st.x, "velocity": st.v, "seat": st.seat, "twist": theta,
+            values = {"lift": ra.seat_position(sec, st, theta), "velocity": st.v, "seat": st.seat, "twist": theta,
                       "twist_limited": limited, "reaction": reaction,
                       "p_flank": abs(reaction) / sec.width, "F_radial": ra.radial_load(sec, loads)}
             gas = ra.radial_load(sec, loads) - sec.tension_load
