@@ -86,5 +86,6 @@ def test_gas_network_through_fmi_equals_the_physics_in_process(run):
         bc = gn.Boundary(p_cyl[i - 1], p_cyl[i], T_cyl[i], 1e5, t_land, lift[i - 1], twist[i - 1])
         state = net.step(state, np.radians(sc.step_deg) / sc.speed, bc)  # the master's exact h
         land2.append(net.state_pressures(state, t_land, lift[i - 1])[2])
-    # 1e-8: an adaptive substep decision may flip at rounding level (integrator rtol 1e-6)
-    np.testing.assert_allclose(cols["GasNetwork.p_land2"], land2, rtol=1e-8)
+    # 1e-7, a tenth of the integrator's rtol: an adaptive substep decision may flip at
+    # rounding level between the two runs
+    np.testing.assert_allclose(cols["GasNetwork.p_land2"], land2, rtol=1e-7)

@@ -5,8 +5,9 @@ import pytest
 
 from ringfmu.physics import ring_axial as ra
 
+# no oil, and flanks smooth enough that contact is at the geometric stop
 RING = ra.RingSection(bore=0.0954, height=2.5e-3, width=3.4e-3, clearance=0.2e-3,
-                      flank_viscosity=0.0)
+                      flank_viscosity=0.0, flank_roughness=1e-12)
 
 
 def loads(p_above=1e5, p_below=1e5, p_behind=1e5, a=0.0, friction=0.0):
@@ -47,11 +48,17 @@ def test_lift_timing_matches_a_mass_under_constant_force_between_stops():
 
 
 def test_squeeze_film_delays_the_landing():
-    oily = ra.RingSection(**{**RING.__dict__, "flank_viscosity": 5e-3})
+    # a flank flooded over the whole clearance: the squeeze film acts all the way
+    oily = ra.RingSection(**{**RING.__dict__, "flank_viscosity": 5e-3, "flank_roughness": 1e-6,
+                             "flank_oil": RING.clearance, "flank_wetted": 1.0})
     lo = loads(p_below=3e5)
     dry_t = math.sqrt(2 * RING.clearance * RING.mass_per_length / -ra.axial_force(RING, lo))
     state = ra.advance(oily, ra.AxialState(), 1.5 * dry_t, lo, 0.0)
     assert state.seat == ra.FREE and 0.0 < state.x < RING.clearance
+    # a thin flank film only damps the last microns: the ring lands, a little later than dry
+    thin = ra.RingSection(**{**oily.__dict__, "flank_oil": 3e-6, "flank_wetted": 0.3})
+    assert ra.advance(thin, ra.AxialState(), 1.0 * dry_t, lo, 0.0).seat == ra.FREE
+    assert ra.advance(thin, ra.AxialState(), 10.0 * dry_t, lo, 0.0).seat == ra.UPPER
 
 
 def test_twist_under_a_pure_moment_follows_the_torsional_stiffness_of_eq_8():

@@ -16,10 +16,13 @@ Forces, positive toward the crankcase, per unit circumference [N/m]:
 Seated on a flank the ring stays while the groove reaction keeps its sign (seed 002
 Eq. 5, seed 004 Eq. 11); when it changes sign the ring lifts and moves by
 ``m' d2x/dt2 = -F_down - F_squeeze`` (seed 002 Eq. 6, seed 004 Eq. 12), x the lift,
-until it reaches the other flank.  Oil on the flank it approaches damps the motion as
-a squeeze film between parallel plates, ``F = mu w^3 (dx/dt) / (gap + sigma)^3``
-(sigma, the flank roughness, bounds it at contact); the film it leaves cavitates and
-holds nothing back (half-Sommerfeld); the landing is inelastic.
+until it reaches the other flank, i.e. until the gap to it is down to the flank
+roughness sigma and asperities touch.  Oil on the flank it approaches damps the motion
+as a squeeze film between parallel plates, ``F = mu b^3 (dx/dt) / (gap + sigma)^3``,
+once the gap is below the oil film on the flank, over the wetted part b of the width
+(flanks are partly wetted; b = 0.3 w by default, a chosen value);
+the film it leaves cavitates and holds nothing back (half-Sommerfeld); the landing is
+inelastic.
 
 Twist about the centroid (seed 002 Eq. 7, seed 004 Eq. 13), positive when the inner
 edge turns up: moments of the flank gas distributions, +(p_above - p_behind) w^2/12
@@ -69,6 +72,11 @@ class RingSection:
         Viscosity of the oil on the flanks [Pa s]; 0 turns the squeeze damping off.
     flank_roughness : float
         Composite roughness of ring and groove flanks [m].
+    flank_oil : float
+        Oil film on the groove flanks [m]: the squeeze film forms once the gap is
+        smaller than it.
+    flank_wetted : float
+        Fraction of the ring width the flank oil wets; the squeeze film acts over it [-].
     """
 
     bore: float
@@ -82,6 +90,8 @@ class RingSection:
     face_offset: float = 0.0
     flank_viscosity: float = 5e-3
     flank_roughness: float = 1e-6
+    flank_oil: float = 3e-6
+    flank_wetted: float = 0.3
 
     @property
     def mass_per_length(self) -> float:
@@ -189,7 +199,9 @@ def _squeeze_coefficient(ring: RingSection, x: float, v: float, lo: float, hi: f
     (half-Sommerfeld condition) and pulls on the ring with nothing."""
     s = ring.flank_roughness
     gap = hi - x if v > 0.0 else x - lo
-    return ring.flank_viscosity * ring.width**3 / (gap + s) ** 3
+    if gap > ring.flank_oil:
+        return 0.0
+    return ring.flank_viscosity * (ring.flank_wetted * ring.width) ** 3 / (gap + s) ** 3
 
 
 def advance(ring: RingSection, state: AxialState, H: float, loads: Loads, theta: float,
@@ -205,6 +217,9 @@ def advance(ring: RingSection, state: AxialState, H: float, loads: Loads, theta:
     m = ring.mass_per_length
     F_down = axial_force(ring, loads)
     x, v, seat = seat_position(ring, state, theta), state.v, state.seat  # twist moves the seats
+    # a flank is reached when the gap to it is down to the flank roughness: asperities touch
+    sigma = min(ring.flank_roughness, 0.25 * (hi - lo))
+    land_lo, land_hi = lo + sigma, hi - sigma
     t, h = 0.0, H
     for _ in range(10000):
         if t >= H * (1.0 - 1e-12):
@@ -212,22 +227,28 @@ def advance(ring: RingSection, state: AxialState, H: float, loads: Loads, theta:
         if seat == LOWER and F_down >= 0.0 or seat == UPPER and F_down <= 0.0:
             x, v = (lo if seat == LOWER else hi), 0.0  # held: the reaction keeps its sign
             break
-        seat = FREE
+        if seat == FREE and (x <= land_lo and v <= 0.0 or x >= land_hi and v >= 0.0):
+            seat = LOWER if x <= land_lo else UPPER  # inelastic landing
+            x, v = (lo if seat == LOWER else hi), 0.0
+            continue
+        if seat != FREE:  # leaving a flank: start from it
+            x, v, seat = (lo if seat == LOWER else hi), 0.0, FREE
         h = min(h, H - t)
         x1, v1, err = _sdirk2(x, v, h, -F_down / m, ring, lo, hi)
         if err > 1.0:
             h *= max(0.2, 0.9 / math.sqrt(err))
             continue
-        bound = lo if x1 < lo else hi if x1 > hi else None
-        if bound is not None:
-            if abs(x1 - bound) <= 1e-12 + 1e-9 * ring.clearance or h < 1e-15 * H:
-                t += h
-                x, v, seat = bound, 0.0, (LOWER if bound == lo else UPPER)  # inelastic landing
-                h = H
-                continue
-            h *= max(min((bound - x) / (x1 - x), 0.999), 1e-3)  # secant onto the flank
+        target = land_lo if (x1 < land_lo and x >= land_lo) else (
+            land_hi if (x1 > land_hi and x <= land_hi) else None)
+        if target is not None and abs(x1 - target) > 1e-12 + 1e-9 * ring.clearance \
+                and h > 1e-15 * H:
+            h *= max(min((target - x) / (x1 - x), 0.999), 1e-3)  # secant onto the contact
             continue
         x, v, t = x1, v1, t + h
+        if target is not None:  # on the contact level: land at the next check
+            v = min(v, 0.0) if target == land_lo else max(v, 0.0)
+            h = H
+            continue
         h *= min(4.0, 0.9 / math.sqrt(max(err, 1e-10)))
     else:
         raise RuntimeError("ring axial motion: substep limit reached")

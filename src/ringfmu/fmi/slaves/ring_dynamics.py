@@ -143,6 +143,10 @@ class RingDynamics(RingSlave):
                   "[Pa s]; 0 = no squeeze damping", min=0.0, max=10.0),
         parameter("flank_roughness", 1e-6, "m", "Composite roughness of ring and groove flanks",
                   display_unit="um", min=1e-8, max=1e-4),
+        parameter("flank_oil", 3e-6, "m", "Oil film on the groove flanks; the squeeze film forms "
+                  "below it", display_unit="um", min=0.0, max=1e-4),
+        parameter("flank_wetted", 0.3, None, "Wetted fraction of the ring width on a flank "
+                  "(squeeze film width)", min=0.0, max=1.0),
         *_orders(),
         parameter("phi_probe", 90.0, "deg", "Extra circumferential position for clearance outputs",
                   min=0.0, max=360.0),
@@ -195,7 +199,8 @@ class RingDynamics(RingSlave):
             bore=self.bore, height=h, width=w, clearance=getattr(self, f"groove_width{i}") - h,
             density=getattr(self, f"density{i}"), youngs_modulus=E, tangential_force=ft,
             pretwist=getattr(self, f"pretwist{i}"), face_offset=getattr(self, f"face_offset{i}"),
-            flank_viscosity=self.flank_viscosity, flank_roughness=self.flank_roughness)
+            flank_viscosity=self.flank_viscosity, flank_roughness=self.flank_roughness,
+            flank_oil=self.flank_oil, flank_wetted=self.flank_wetted)
 
     def setup(self):
         self.sections = [self._section(i) for i in (1, 2, 3)]
