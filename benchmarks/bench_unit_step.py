@@ -43,6 +43,9 @@ DRIVERS = {
     "EngineCycle": {"theta": theta},
     "GasNetwork": {"p_cyl": lambda i: TABLE.state(theta(i))[0],
                    "T_cyl": lambda i: TABLE.state(theta(i))[1]},
+    "RingDynamics": {"p_above1": lambda i: TABLE.state(theta(i))[0],
+                     "p_behind1": lambda i: TABLE.state(theta(i))[0],
+                     "a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2]},
 }
 
 
@@ -71,15 +74,19 @@ def physics_run(name):
             for i in range(n):
                 TABLE.state(theta(i))
         return run
+    if name == "RingDynamics":
+        return ring_physics_run()
     slave = UNITS["GasNetwork"](instance_name="geometry", resources=".")
     slave.setup_experiment(0.0)
     slave.enter_initialization_mode()
     slave.exit_initialization_mode()
     net, t_land = slave.net, slave._t_land()
     st = [slave.state, TABLE.state(0.0)[0]]
+    clock = [0]
 
     def run(n):
-        for i in range(1, n + 1):
+        for _ in range(n):
+            i = clock[0] = clock[0] + 1  # the same crank angles as the FMU's run
             p, T = TABLE.state(theta(i))[:2]
             bc = gn.Boundary(st[1], p, T, 1e5, t_land, np.zeros(3), np.zeros(3))
             st[0] = net.step(st[0], H, bc)
@@ -100,6 +107,44 @@ def stepper(set_real, do_step, get_real, ins, outs, drivers):
             do_step((i - 1) * H, H)
             get_real(outs)
     return run
+
+
+def ring_physics_run():
+    """Axial motion, twist and map lookup of three rings, called directly."""
+    from ringfmu.physics import ring_axial as ra
+
+    slave = UNITS["RingDynamics"](instance_name="maps", resources=".")
+    slave.setup_experiment(0.0)
+    slave.enter_initialization_mode()
+    slave.exit_initialization_mode()
+    states = [ra.AxialState() for _ in range(3)]
+    clock = [0]
+
+    def run(n):
+        for _ in range(n):
+            i = clock[0] = clock[0] + 1  # the same crank angles as the FMU's run
+            p = TABLE.state(theta(i))[0]
+            a = k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2]
+            for j, sec in enumerate(slave.sections):
+                loads = ra.Loads(p if j == 0 else 1e5, 1e5, p if j == 0 else 1e5, a, 0.0)
+                seated = states[j].seat != ra.FREE  # as the slave: a seated ring's flank reacts
+                th, _ = ra.twist(sec, loads, abs(ra.axial_force(sec, loads)) if seated else 0.0)
+                states[j] = ra.advance(sec, states[j], H, loads, th)
+                gas = ra.radial_load(sec, loads) - sec.tension_load
+                loads_map, table = slave.maps[j]
+                [np.interp(gas, loads_map, table[:, c]) for c in range(4)]
+    return run
+
+
+def map_init_time():
+    """Seconds to build the conformability maps of the default RingDynamics."""
+    slave = UNITS["RingDynamics"](instance_name="maps", resources=".")
+    slave.setup_experiment(0.0)
+    slave.enter_initialization_mode()
+    slave.dist_amp1 = 10e-6
+    t0 = time.perf_counter()
+    slave.exit_initialization_mode()
+    return time.perf_counter() - t0
 
 
 def fmi_run(path, workdir):
@@ -139,7 +184,7 @@ def main():
         print(f"{'unit':16s} {'physics':>10s} {'slave':>10s} {'fmi':>10s}  fmi/physics  fmi/slave")
         for path in paths:
             run, fmu = fmi_run(path, str(Path(tmp) / path.stem))
-            n = args.steps if path.stem != "GasNetwork" else max(args.steps // 10, 50)
+            n = args.steps if path.stem not in ("GasNetwork", "RingDynamics") else max(args.steps // 10, 50)
             t_phys = best(physics_run(path.stem), n)
             t_slave = best(slave_run(path.stem), n)
             t_fmi = best(run, n)
@@ -147,6 +192,7 @@ def main():
             fmu.freeInstance()
             print(f"{path.stem:16s} {t_phys * 1e6:8.1f}us {t_slave * 1e6:8.1f}us {t_fmi * 1e6:8.1f}us"
                   f"  {t_fmi / t_phys:10.2f}x {t_fmi / t_slave:9.2f}x")
+        print(f"RingDynamics conformability maps (3 rings, 18 load levels): {map_init_time():.2f} s")
 
 
 if __name__ == "__main__":
