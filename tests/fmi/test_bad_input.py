@@ -42,6 +42,14 @@ def _error_status(call):
     return err.value.status
 
 
+def _initialization_fails(host, text, **values):
+    """Setting ``values`` is accepted, fmi2ExitInitializationMode answers fmi2Error with ``text``."""
+    host.set(**values)
+    host.fmu.enterInitializationMode()
+    assert _error_status(host.fmu.exitInitializationMode) == 3
+    assert any(text in m for m in host.errors()), host.errors()
+
+
 def test_negative_bore_is_refused_naming_the_range(crank):
     assert _error_status(lambda: crank.set(bore=-0.09)) == 3
     assert any("bore = -0.09 m" in m and "[0.001, 2] m" in m for m in crank.errors())
@@ -49,10 +57,7 @@ def test_negative_bore_is_refused_naming_the_range(crank):
 
 
 def test_rod_shorter_than_crank_radius_plus_offset_fails_initialization(crank):
-    crank.set(rod_length=0.05)
-    crank.fmu.enterInitializationMode()
-    assert _error_status(crank.fmu.exitInitializationMode) == 3
-    assert any("rod_length = 0.05 m" in m for m in crank.errors())
+    _initialization_fails(crank, "rod_length = 0.05 m", rod_length=0.05)
 
 
 @pytest.mark.parametrize("speed, text", [(math.nan, "omega = nan is not finite"),
@@ -91,10 +96,8 @@ def test_trace_with_gaps_or_unordered_angles_is_refused(cycle, tmp_path, mutate,
     theta = mutate(np.arange(0.0, 720.0, 2.0))
     p = 1e5 + 50e5 * np.exp(-((theta - 365) / 30) ** 2)
     path = _trace(tmp_path / "trace.csv", theta, p, 300 + p / 1e4)
-    cycle.set(mode="trace", trace_file=path)
-    cycle.fmu.enterInitializationMode()
-    assert _error_status(cycle.fmu.exitInitializationMode) == 3
-    assert any("trace_file" in m and text in m for m in cycle.errors()), cycle.errors()
+    _initialization_fails(cycle, text, mode="trace", trace_file=path)
+    assert any("trace_file" in m for m in cycle.errors())
 
 
 def test_trace_mode_replays_a_valid_trace(cycle, tmp_path):
@@ -112,17 +115,13 @@ def test_unknown_mode_is_refused(cycle):
 
 
 def test_unreachable_peak_pressure_is_refused(cycle):
-    cycle.set(p_max_target=20e5)
-    cycle.fmu.enterInitializationMode()
-    assert _error_status(cycle.fmu.exitInitializationMode) == 3
-    assert any("p_max_target" in m and "motored peak" in m for m in cycle.errors())
+    _initialization_fails(cycle, "must exceed the motored peak", p_max_target=20e5)
+    assert any("p_max_target" in m for m in cycle.errors())
 
 
 def test_groove_without_volume_behind_the_ring_fails_initialization(network):
-    network.set(groove_depth1=1e-3)  # ring 1 is 3.4 mm wide
-    network.fmu.enterInitializationMode()
-    assert _error_status(network.fmu.exitInitializationMode) == 3
-    assert any("groove_depth1 = 0.001 m leaves no volume behind ring 1" in m for m in network.errors())
+    _initialization_fails(network, "groove_depth1 = 0.001 m leaves no volume behind ring 1",
+                          groove_depth1=1e-3)  # ring 1 is 3.4 mm wide
 
 
 @pytest.mark.parametrize("values, text", [
@@ -169,10 +168,8 @@ def rings(unit):
 
 
 def test_ring_higher_than_its_groove_fails_initialization(rings):
-    rings.set(height2=2.4e-3)  # groove 2 is 2.3 mm wide
-    rings.fmu.enterInitializationMode()
-    assert _error_status(rings.fmu.exitInitializationMode) == 3
-    assert any("height2 = 0.0024 m does not fit groove_width2 = 0.0023 m" in m for m in rings.errors())
+    _initialization_fails(rings, "height2 = 0.0024 m does not fit groove_width2 = 0.0023 m",
+                          height2=2.4e-3)  # groove 2 is 2.3 mm wide
 
 
 @pytest.mark.parametrize("values, text", [
@@ -186,8 +183,5 @@ def test_non_physical_ring_values_are_refused(rings, values, text):
 
 
 def test_distortion_the_groove_cannot_represent_is_refused(rings):
-    rings.set(dist_amp1=0.8e-3, dist_amp2=0.5e-3)
-    rings.fmu.enterInitializationMode()
-    assert _error_status(rings.fmu.exitInitializationMode) == 3
-    assert any("dist_amp1 = 0.0008 m" in m and "radial space behind the rings" in m
-               for m in rings.errors())
+    _initialization_fails(rings, "radial space behind the rings", dist_amp1=0.8e-3, dist_amp2=0.5e-3)
+    assert any("dist_amp1 = 0.0008 m" in m for m in rings.errors())

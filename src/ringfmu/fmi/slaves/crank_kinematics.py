@@ -10,8 +10,9 @@ from ..slave import RingSlave
 # Isuzu 4JJ1 (seed 003 Table 1); rod length and offset are not published there:
 # 173 mm gives a crank-to-rod ratio of 0.30, typical of truck diesels, and 0.6 mm is a
 # usual thrust-side pin offset for this bore.
+BORE = parameter("bore", 0.0954, "m", "Cylinder bore", display_unit="mm", min=1e-3, max=2.0)
 GEOMETRY = (
-    parameter("bore", 0.0954, "m", "Cylinder bore", display_unit="mm", min=1e-3, max=2.0),
+    BORE,
     parameter("stroke", 0.1049, "m", "Nominal stroke (twice the crank radius)", display_unit="mm",
               min=1e-3, max=5.0),
     parameter("rod_length", 0.173, "m", "Connecting-rod length between pin centres",

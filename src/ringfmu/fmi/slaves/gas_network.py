@@ -17,6 +17,7 @@ import numpy as np
 from ...physics import gas_network as gn
 from ..interface import FmiError, input_, output, parameter
 from ..slave import RingSlave
+from .crank_kinematics import BORE
 
 _RPM2000 = 2000.0 * math.pi / 30.0
 # per ring: height, radial width, axial clearance, groove depth, end gap, gap depth [m]
@@ -111,7 +112,7 @@ class GasNetwork(RingSlave):
                    "(seed 001 Eq. 1-3, seed 003 Eq. 16-17, seed 004 Fig. 2), stiff implicit integration")
     default_experiment_times = (0.0, 0.12, 1.0 / 24000.0)
     interface = (
-        parameter("bore", 0.0954, "m", "Cylinder bore", display_unit="mm", min=1e-3, max=2.0),
+        BORE,
         *_land_params(), *_ring_params(),
         parameter("drain_area", 2.5e-5, "m2", "Flow area of the oil-ring drain holes",
                   display_unit="mm2", min=0.0, max=0.01),

@@ -21,6 +21,7 @@ from ...physics import conformability as cf
 from ...physics import ring_axial as ra
 from ..interface import input_, output, parameter
 from ..slave import RingSlave
+from .crank_kinematics import BORE
 
 # per ring: height, width, groove width, groove depth, tangential force, pretwist, face offset
 _RINGS = ((2.5e-3, 3.4e-3, 2.7e-3, 4.0e-3, 15.0, 0.0, 0.0),
@@ -137,7 +138,7 @@ class RingDynamics(RingSlave):
                    "and curved-beam conformability to a distorted bore (seed 000 §3.1)")
     default_experiment_times = (0.0, 0.06, 1.0 / 24000.0)
     interface = (
-        parameter("bore", 0.0954, "m", "Cylinder bore", display_unit="mm", min=1e-3, max=2.0),
+        BORE,
         *_ring_params(),
         parameter("flank_viscosity", 5e-3, None, "Viscosity of the oil on the groove flanks "
                   "[Pa s]; 0 = no squeeze damping", min=0.0, max=10.0),
