@@ -28,7 +28,8 @@ def phi_x(H):
 def phi_s(H):
     """Shear flow factor (gamma = 1) [-]."""
     H = np.asarray(H, dtype=float)
-    low = 1.899 * H**0.98 * np.exp(-0.92 * H + 0.05 * H * H)
+    Hl = np.minimum(H, 5.0)  # the low-H fit is evaluated only where it applies
+    low = 1.899 * Hl**0.98 * np.exp(-0.92 * Hl + 0.05 * Hl * Hl)
     return np.where(H <= 5.0, low, 1.126 * np.exp(-0.25 * H))
 
 
@@ -61,7 +62,8 @@ def phi_fp(H):
 def phi_fs(H):
     """Shear stress factor of the roughness term, 11.1 H^2.31 exp(-2.38 H + 0.11 H^2) [-]."""
     H = np.asarray(H, dtype=float)
-    return np.where(H < 7.0, 11.1 * H**2.31 * np.exp(-2.38 * H + 0.11 * H * H), 0.0)
+    Hl = np.minimum(H, 7.0)
+    return np.where(H < 7.0, 11.1 * Hl**2.31 * np.exp(-2.38 * Hl + 0.11 * Hl * Hl), 0.0)
 
 
 def gt_integral(n, lam):

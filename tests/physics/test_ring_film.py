@@ -1,0 +1,65 @@
+"""Ring-face oil film: closed form of seed 000 Eq. 3, mass balance, starvation, mirror symmetry."""
+import numpy as np
+import pytest
+
+from ringfmu.physics import ring_film as rf
+
+FACE = rf.FaceProfile(width=2.5e-3, curvature=1.92, offset=0.0)  # 3 um crown drop at the edges
+
+
+@pytest.mark.parametrize("h0", [0.5e-6, 1e-6, 3e-6])
+def test_flooded_parabolic_film_matches_the_closed_form(h0):
+    s = rf.solve(FACE, h0, 10.0, 0.01, 1e5, 1e5, h_in=1e-3)
+    q, x_exit, W = rf.parabolic_closed_form(h0, FACE.curvature, -FACE.width / 2, 10.0, 0.01)
+    assert s.q == pytest.approx(q, rel=1e-4)
+    assert s.xi2 - FACE.width / 2 == pytest.approx(x_exit, abs=FACE.width / (rf.N_GRID - 1))
+    assert s.W == pytest.approx(W, rel=3e-4)
+    # a thicker film carries less
+    assert rf.solve(FACE, 2 * h0, 10.0, 0.01, 1e5, 1e5, h_in=1e-3).W < s.W
+
+
+@pytest.mark.parametrize("h_in", [5e-6, 0.59e-6, 0.55e-6, 0.505e-6, 0.3e-6])
+def test_oil_arriving_is_oil_passing_plus_oil_scraped(h_in):
+    U = 10.0
+    s = rf.solve(FACE, 1e-6, U, 0.01, 1e5, 1e5, h_in=h_in)
+    assert U * h_in == pytest.approx(s.q + s.scraped, rel=1e-12)
+    assert s.h_left * U == pytest.approx(s.q, rel=1e-12)
+    assert s.W >= 0.0
+
+
+def test_starved_inlet_load_falls_continuously_to_zero():
+    loads = [rf.solve(FACE, 1e-6, 10.0, 0.01, 1e5, 1e5, h_in=h).W
+             for h in (0.6e-6, 0.59e-6, 0.57e-6, 0.55e-6, 0.52e-6, 0.501e-6, 0.49e-6)]
+    assert all(a >= b for a, b in zip(loads, loads[1:]))
+    assert loads[0] == pytest.approx(loads[1], rel=0.15)  # no jump at the flooded limit
+    assert loads[-2] < 0.01 * loads[0] and loads[-1] == 0.0
+
+
+def test_reversing_the_sliding_direction_mirrors_the_solution():
+    barrel = rf.FaceProfile(width=2.5e-3, curvature=1.92, offset=0.2e-3)
+    mirror = rf.FaceProfile(width=2.5e-3, curvature=1.92, offset=-0.2e-3)
+    up = rf.solve_sliding(barrel, 1e-6, 8.0, 0.01, 30e5, 5e5, h_in=2e-6)
+    down = rf.solve_sliding(mirror, 1e-6, -8.0, 0.01, 5e5, 30e5, h_in=2e-6)
+    assert down.W == pytest.approx(up.W, rel=1e-12)
+    assert down.q == pytest.approx(up.q, rel=1e-12)
+    assert down.F == pytest.approx(-up.F, rel=1e-12)
+    sym_up = rf.solve_sliding(FACE, 1e-6, 8.0, 0.01, 1e5, 1e5, h_in=2e-6)
+    sym_down = rf.solve_sliding(FACE, 1e-6, -8.0, 0.01, 1e5, 1e5, h_in=2e-6)
+    assert sym_down.W == pytest.approx(sym_up.W, rel=1e-12)
+
+
+def test_rough_film_tends_to_the_smooth_one_for_thick_films():
+    smooth = rf.solve(FACE, 5e-6, 10.0, 0.01, 1e5, 1e5, h_in=1e-3)
+    rough = rf.solve(FACE, 5e-6, 10.0, 0.01, 1e5, 1e5, h_in=1e-3, sigma=0.05e-6)
+    assert rough.W == pytest.approx(smooth.W, rel=1e-3)
+    rougher = rf.solve(FACE, 1e-6, 10.0, 0.01, 1e5, 1e5, h_in=1e-3, sigma=0.3e-6)
+    thin = rf.solve(FACE, 1e-6, 10.0, 0.01, 1e5, 1e5, h_in=1e-3)
+    assert rougher.W != pytest.approx(thin.W, rel=1e-3)
+
+
+def test_squeeze_adds_load_when_the_ring_approaches():
+    steady = rf.solve(FACE, 1e-6, 1.0, 0.01, 1e5, 1e5, h_in=1e-3)
+    closing = rf.solve(FACE, 1e-6, 1.0, 0.01, 1e5, 1e5, h_in=1e-3, hdot=-1e-4)
+    faster = rf.solve(FACE, 1e-6, 1.0, 0.01, 1e5, 1e5, h_in=1e-3, hdot=-1e-3)
+    assert faster.W > closing.W > 1.1 * steady.W
+    assert faster.q < closing.q < steady.q  # squeezed oil leaves through the inlet too
