@@ -1,0 +1,111 @@
+"""Ring-liner contact: radial equilibrium of the face load, friction (mixed lubrication).
+
+The face load per unit circumference (from RingDynamics: tension plus net gas load)
+is carried by the oil film (:mod:`ringfmu.physics.ring_film`) and by asperity contact
+(Greenwood-Tripp, :mod:`ringfmu.physics.roughness`, seed 002 Eq. 2-3, seed 003 Eq. 14);
+the minimum film thickness is the one at which they balance (quasi-static radial
+equilibrium).  Friction (seed 003 Eq. 8-11, seed 004 Eq. 8): viscous shear of the film
+plus asperity friction zeta * W_a with zeta = 0.17 (seed 003 §3.3); power |F U| (seed
+004 Eq. 9).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq
+
+from . import ring_film, roughness
+
+
+@dataclass(frozen=True)
+class Surfaces:
+    """Rough ring and liner surfaces (defaults: seed 004 Table 4).
+
+    Parameters
+    ----------
+    sigma : float
+        Composite rms roughness [m].
+    eta : float
+        Asperity summit density [1/m^2].
+    beta : float
+        Asperity summit radius [m].
+    E_c : float
+        Composite elastic modulus E' [Pa].
+    zeta : float
+        Asperity friction (shear strength) coefficient [-].
+    """
+
+    sigma: float = 0.224e-6
+    eta: float = 1.114e12
+    beta: float = 0.2e-6
+    E_c: float = roughness.composite_modulus(1.13e11, 0.26, 1.5e11, 0.25)
+    zeta: float = 0.17
+
+
+@dataclass
+class Contact:
+    """Equilibrium of one ring face: minimum film h0 [m], hydrodynamic and asperity loads
+    [N/m], friction on the ring (+ toward the crankcase) [N/m], friction power [W/m],
+    and the film solution (None without sliding)."""
+
+    h0: float
+    W_h: float
+    W_a: float
+    friction: float
+    power: float
+    film: ring_film.FilmSolution | None
+
+
+def asperity_load(profile: ring_film.FaceProfile, h0: float, s: Surfaces, n: int = 201) -> float:
+    """Asperity contact load over the face [N/m]."""
+    xi = np.linspace(0.0, profile.width, n)
+    p = roughness.asperity_pressure(profile.gap(xi, h0), s.sigma, s.eta, s.beta, s.E_c)
+    return float(np.trapezoid(p, xi))
+
+
+def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max=50e-6) -> Contact:
+    """Minimum film at which film and asperities carry ``load``.
+
+    Parameters
+    ----------
+    profile : FaceProfile
+        Ring face.
+    load : float
+        Radial face load to carry, above the linear gas pressure [N/m], > 0.
+    U_down : float
+        Liner speed relative to the ring, + toward the crankcase [m/s].
+    mu : float
+        Oil viscosity [Pa s].
+    p_top, p_bottom : float
+        Gas pressures at the upper and lower edge of the face [Pa].
+    h_in : float
+        Oil on the liner arriving at the leading edge [m].
+    s : Surfaces
+        Roughness and asperity data.
+    h_max : float
+        Largest film considered; a load still not reached there is an error [m].
+    """
+    if not load > 0.0:
+        raise ValueError(f"face load = {load:g} N/m must be positive: the ring has left the liner")
+
+    def parts(h0):
+        film = (ring_film.solve_sliding(profile, h0, U_down, mu, p_top, p_bottom, h_in,
+                                        sigma=s.sigma) if U_down != 0.0 else None)
+        return (film.W if film else 0.0), asperity_load(profile, h0, s), film
+
+    def residual(log_h):
+        W_h, W_a, _ = parts(math.exp(log_h))
+        return W_h + W_a - load
+
+    lo, hi = math.log(0.05 * s.sigma), math.log(h_max)
+    if residual(hi) > 0.0:
+        raise ValueError(f"face load = {load:g} N/m is carried with more than {h_max:g} m of film")
+    if residual(lo) < 0.0:
+        raise ValueError(f"face load = {load:g} N/m exceeds what asperities carry at 0.05 sigma")
+    h0 = math.exp(brentq(residual, lo, hi, xtol=1e-12, rtol=1e-10))
+    W_h, W_a, film = parts(h0)
+    sign = 1.0 if U_down > 0 else -1.0 if U_down < 0 else 0.0
+    friction = (film.F if film else 0.0) + sign * s.zeta * W_a
+    return Contact(h0, W_h, W_a, friction, abs(friction * U_down), film)
