@@ -63,3 +63,17 @@ def test_squeeze_adds_load_when_the_ring_approaches():
     faster = rf.solve(FACE, 1e-6, 1.0, 0.01, 1e5, 1e5, h_in=1e-3, hdot=-1e-3)
     assert faster.W > closing.W > 1.1 * steady.W
     assert faster.q < closing.q < steady.q  # squeezed oil leaves through the inlet too
+
+
+@pytest.mark.parametrize("offset, reverse, h_in, p1, p2", [
+    (0.0, False, 1e-3, 1e5, 1e5), (0.0, False, 1e-3, 30e5, 5e5), (0.2e-3, False, 1e-3, 5e5, 30e5),
+    (0.2e-3, True, 1e-3, 1e5, 1e5), (0.0, False, 0.55e-6, 1e5, 1e5), (0.2e-3, True, 0.56e-6, 10e5, 2e5),
+    (0.0, False, 0.3e-6, 1e5, 1e5)])
+def test_closed_form_equals_the_numerical_solve_where_both_apply(offset, reverse, h_in, p1, p2):
+    face = rf.FaceProfile(width=2.5e-3, curvature=1.92, offset=offset)
+    num = rf.solve(face, 1e-6, 10.0, 0.01, p1, p2, h_in, reverse=reverse)
+    cf = rf.solve_closed_form(face, 1e-6, 10.0, 0.01, p1, p2, h_in, reverse=reverse)
+    assert cf.W == pytest.approx(num.W, rel=1e-3, abs=1e-6)
+    assert cf.q == pytest.approx(num.q, rel=1e-4)
+    assert cf.F == pytest.approx(num.F, rel=1e-2, abs=1e-9)
+    assert cf.xi1 == pytest.approx(num.xi1, abs=1e-6)

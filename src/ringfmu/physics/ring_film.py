@@ -171,18 +171,102 @@ def solve(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float, p
                         scraped=supply - q1, p_max=float(p.max()))
 
 
+#: above this h0 / sigma the flow factors differ from 1 by < 3 %: the smooth closed form serves
+SMOOTH_H = 6.0
+
+
 def solve_sliding(profile: FaceProfile, h0: float, U_down: float, mu: float, p_top: float,
                   p_bottom: float, h_in: float, hdot: float = 0.0, sigma: float = 0.0):
     """Film for a liner sliding at U_down relative to the ring, + toward the crankcase
     (the piston moving up): the oil then arrives at the upper edge.  Returns the
-    FilmSolution with F signed as the friction on the ring, + toward the crankcase."""
+    FilmSolution with F signed as the friction on the ring, + toward the crankcase.
+
+    The closed form of seed 000 Eq. 3-5 (:func:`solve_closed_form`) serves where it
+    applies: no squeeze and h0 > SMOOTH_H sigma; elsewhere the numerical solve.
+    """
     if U_down == 0.0:
         raise ValueError("U_down = 0: a film without sliding needs the squeeze solution")
     down = U_down > 0.0
-    sol = solve(profile, h0, abs(U_down), mu, p_top if down else p_bottom,
-                p_bottom if down else p_top, h_in, hdot, sigma, reverse=not down)
+    args = (profile, h0, abs(U_down), mu, p_top if down else p_bottom,
+            p_bottom if down else p_top, h_in)
+    if hdot == 0.0 and h0 > SMOOTH_H * sigma:
+        sol = solve_closed_form(*args, reverse=not down)
+    else:
+        sol = solve(*args, hdot, sigma, reverse=not down)
     sol.F = sol.F if down else -sol.F
     return sol
+
+
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(24)
+
+
+def _I2(t):
+    return 0.5 * t + 0.25 * np.sin(2 * t)
+
+
+def _I4(t):
+    return 3.0 * t / 8.0 + 0.25 * np.sin(2 * t) + np.sin(4 * t) / 32.0
+
+
+def solve_closed_form(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float,
+                      p_trail: float, h_in: float, reverse: bool = False) -> FilmSolution:
+    """Smooth parabolic film in closed form (seed 000 Eq. 3-5), flooded or starved.
+
+    With x = s tan(theta), s = sqrt(h0/a), h = h0 sec^2(theta):
+    p(theta) = p1 + 6 mu U s [(I2(t) - I2(t1)) / h0^2 - h* (I4(t) - I4(t1)) / h0^3],
+    I2 = t/2 + sin(2t)/4, I4 = 3t/8 + sin(2t)/4 + sin(4t)/32, h* = 2 q / U.  Flooded:
+    t1 at the leading edge, the Reynolds exit t2 where sec^2(t2) = h*/h0 and p = p2
+    (seed 000 Eq. 3 with the pressure difference as its P-bar); when no exit lies on the
+    face the film runs to the trailing edge.  Starved: h* = 2 h_in fixes t2 and the
+    meniscus t1 follows from p(t2) = p2 (seed 000 Eq. 4-5).  Same arguments and result
+    as :func:`solve`, smooth surfaces, no squeeze.
+    """
+    a, b = profile.curvature, profile.width
+    sq = math.sqrt(h0 / a)
+    x_min = 0.5 * b + (-profile.offset if reverse else profile.offset)
+    ta, tb = math.atan((0.0 - x_min) / sq), math.atan((b - x_min) / sq)
+    k = 6.0 * mu * U * sq / h0**2
+    dp = p_lead - p_trail
+
+    def exit_residual(t2, t1, hs_over_h0):
+        return dp + k * ((_I2(t2) - _I2(t1)) - hs_over_h0 * (_I4(t2) - _I4(t1)))
+
+    def flooded():
+        f = lambda t2: exit_residual(t2, ta, 1.0 / math.cos(t2) ** 2)
+        if tb > 1e-12 and f(1e-12) * f(tb) < 0.0:
+            t2 = brentq(f, 1e-12, tb, xtol=1e-15, rtol=1e-13)
+            return ta, t2, 1.0 / math.cos(t2) ** 2
+        # no rupture on the face: the film reaches the trailing edge at p2
+        hs = (dp / k + _I2(tb) - _I2(ta)) / (_I4(tb) - _I4(ta))
+        return ta, tb, hs
+
+    t1, t2, hs = flooded()
+    q = 0.5 * U * h0 * hs
+    supply = U * h_in
+    if q > supply:  # starved: the meniscus moves in
+        hs = 2.0 * h_in / h0
+        if hs <= 1.0 or t2 >= tb and exit_residual(tb, 0.0, hs) > 0.0:
+            return FilmSolution(q=supply, xi1=b, xi2=b, W=0.0, F=0.0, h_left=h_in, scraped=0.0,
+                                p_max=max(p_lead, p_trail))
+        t2 = min(math.atan(math.sqrt(hs - 1.0)), tb)
+        g = lambda t1_: exit_residual(t2, t1_, hs)
+        t1 = brentq(g, ta, 0.0, xtol=1e-15, rtol=1e-13) if g(ta) * g(0.0) < 0.0 else 0.0
+        q = supply
+    # load above the linear gas pressure and shear, by Gauss-Legendre in theta
+    th = 0.5 * (t2 - t1) * _GL_X + 0.5 * (t2 + t1)
+    wq = 0.5 * (t2 - t1) * _GL_W
+    x = sq * np.tan(th)
+    dx = sq / np.cos(th) ** 2
+    xi = x + x_min
+    h = h0 / np.cos(th) ** 2
+    p = p_lead + k * ((_I2(th) - _I2(t1)) - hs * (_I4(th) - _I4(t1)))
+    lin = p_lead + (p_trail - p_lead) * xi / b
+    xi1, xi2 = sq * math.tan(t1) + x_min, sq * math.tan(t2) + x_min
+    W = float(np.sum((p - lin) * dx * wq)) + _gas_outside(profile, xi1, xi2, p_lead, p_trail)
+    tau = mu * U / h + 3.0 * mu * U * (h - hs * h0) / h**2
+    F = float(np.sum(tau * dx * wq))
+    return FilmSolution(q=q, xi1=xi1, xi2=xi2, W=W, F=F, h_left=q / U, scraped=supply - q,
+                        p_max=float(max(p.max(), p_lead, p_trail)))
 
 
 def _gas_outside(profile, xi1, xi2, p_lead, p_trail):
