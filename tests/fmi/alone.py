@@ -49,6 +49,18 @@ def _ring_loads():
                            ("p_below1", float), ("a_p", float)])
 
 
+def _lubrication_loads():
+    """Half a cycle from gas-exchange TDC at 1 deg: piston position and a top-ring load."""
+    from ringfmu.physics import kinematics as k
+
+    geom = k.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
+    theta = np.arange(0.0, 361.0)
+    x = k.piston_motion(geom, np.radians(theta), 2000 * np.pi / 30)[0]
+    load = 300.0 + 400.0 * np.sin(np.radians(theta)) ** 2
+    return np.array(list(zip(theta * CYCLE_S / 720.0, x, load, load)),
+                    dtype=[("time", float), ("x_p", float), ("F_radial1", float), ("q_ocr1", float)])
+
+
 #: unit -> keyword arguments of simulate_fmu
 CASES = {
     "CrankKinematics": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720),
@@ -57,6 +69,8 @@ CASES = {
                        input=_cylinder_pressure()),
     "RingDynamics": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_ring_loads(),
                          start_values={"dist_amp2": 12e-6, "dist_amp4": 2e-6}),
+    "RingLinerLubrication": dict(stop_time=CYCLE_S / 2, output_interval=CYCLE_S / 720,
+                                 input=_lubrication_loads(), start_values={"n_nodes": 300}),
 }
 
 

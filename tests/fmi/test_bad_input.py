@@ -185,3 +185,31 @@ def test_non_physical_ring_values_are_refused(rings, values, text):
 def test_distortion_the_groove_cannot_represent_is_refused(rings):
     _initialization_fails(rings, "radial space behind the rings", dist_amp1=0.8e-3, dist_amp2=0.5e-3)
     assert any("dist_amp1 = 0.0008 m" in m for m in rings.errors())
+
+
+@pytest.fixture
+def lubrication(unit):
+    return unit("RingLinerLubrication")
+
+
+@pytest.mark.parametrize("values, text", [
+    (dict(sigma=-1e-7), "sigma = -1e-07 m is outside the valid range"),
+    (dict(nu40=-1e-5), "nu40 = -1e-05 is outside the valid range"),
+])
+def test_negative_roughness_or_viscosity_is_refused(lubrication, values, text):
+    assert _error_status(lambda: lubrication.set(**values)) == 3
+    assert any(text in m for m in lubrication.errors()), lubrication.errors()
+
+
+def test_a_ring_load_that_does_not_press_on_the_liner_is_refused(lubrication):
+    lubrication.initialize()
+    lubrication.set(x_p=1e-4, F_radial2=-50.0)
+    with pytest.raises(FMICallException):
+        lubrication.fmu.doStep(0.0, 1e-4)
+    assert any("F_radial2 = -50 N/m" in m and "valid range > 0 N/m" in m for m in lubrication.errors())
+
+
+def test_nan_load_is_refused(lubrication):
+    lubrication.initialize()
+    assert _error_status(lambda: lubrication.set(F_radial1=math.nan)) == 3
+    assert any("F_radial1 = nan is not finite" in m for m in lubrication.errors())

@@ -38,9 +38,11 @@ def _run(host_exe, fmu, workdir, steps, h, var, cycles=1):
 
 
 @pytest.mark.parametrize("name, var", [("CrankKinematics", "theta"), ("EngineCycle", "imep"),
-                                       ("GasNetwork", "p_land2"), ("RingDynamics", "F_radial1")])
+                                       ("GasNetwork", "p_land2"), ("RingDynamics", "F_radial1"),
+                                       ("RingLinerLubrication", "m_balance")])
 def test_plain_c_host_loads_steps_and_frees_every_unit(host_exe, fmu_dir, tmp_path, name, var):
-    assert set(UNITS) == {"CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics"}
+    assert set(UNITS) == {"CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics",
+                          "RingLinerLubrication"}
     proc = _run(host_exe, fmu_dir / f"{name}.fmu", tmp_path, 120, 1.0 / 12000.0, var, cycles=3)
     assert proc.returncode == 0, proc.stderr
     value = float(proc.stdout)
@@ -50,5 +52,8 @@ def test_plain_c_host_loads_steps_and_frees_every_unit(host_exe, fmu_dir, tmp_pa
         assert value == pytest.approx(1e5, rel=1e-5)
     elif name == "RingDynamics":  # no pressure difference: the tension load 2 F_t / B
         assert value == pytest.approx(2 * 15.0 / 0.0954, rel=1e-12)
+    elif name == "RingLinerLubrication":  # the piston does not move: the initial liner oil
+        assert value == pytest.approx(866.0 * 1e-6 * 0.0954 * math.pi * (
+            0.0181 + 1.05 * 0.1049 + 2e-3 - 1e-4), rel=0.01)
     else:
         assert math.isfinite(value) and 10e5 < value < 40e5

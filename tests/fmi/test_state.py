@@ -15,6 +15,8 @@ def _drive(host, name, k):
         host.set(theta=(k * 7.0) % 720.0)
     elif name == "GasNetwork":
         host.set(p_cyl=1e5 + 60e5 * math.exp(-((k - 35) / 8.0) ** 2))
+    elif name == "RingLinerLubrication":  # the piston moves down from TDC and back up
+        host.set(x_p=0.01 * math.sin(math.pi * k / 60.0) ** 2 + 1e-6)
     elif name == "RingDynamics":  # the ring lifts and lands again within the window
         host.set(p_below1=3e5 if 32 <= k < 45 else 1e5, p_above1=1e5 + 1e4 * k)
 

@@ -3,5 +3,7 @@ from .slaves.crank_kinematics import CrankKinematics
 from .slaves.engine_cycle import EngineCycle
 from .slaves.gas_network import GasNetwork
 from .slaves.ring_dynamics import RingDynamics
+from .slaves.ring_liner_lubrication import RingLinerLubrication
 
-UNITS = {cls.__name__: cls for cls in (CrankKinematics, EngineCycle, GasNetwork, RingDynamics)}
+UNITS = {cls.__name__: cls for cls in (CrankKinematics, EngineCycle, GasNetwork, RingDynamics,
+                                       RingLinerLubrication)}

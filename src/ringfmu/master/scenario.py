@@ -17,6 +17,9 @@ from ..fmi.si_units import to_si
 
 #: scenario name -> names of the FMU variables it sets
 ENGINE_ALIASES = {"speed": ("speed", "omega")}
+#: the units a scenario runs unless its [system] units says otherwise, in coupling order
+#: (RingLinerLubrication is not coupled into the master yet)
+DEFAULT_SYSTEM = ("CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics")
 #: the coupling of the present units: (source unit, output, target unit, input)
 CONNECTIONS = (
     ("CrankKinematics", "theta", "EngineCycle", "theta"),
@@ -63,7 +66,7 @@ def load(path) -> Scenario:
     unknown = set(sections) - set(UNITS)
     if unknown:
         raise ValueError(f"{path}: unknown unit(s) {sorted(unknown)}; valid: {sorted(UNITS)}")
-    units = list(data.get("system", {}).get("units", UNITS))
+    units = list(data.get("system", {}).get("units", DEFAULT_SYSTEM))
     starts = {u: {} for u in units}
     for unit in units:
         by_name = {v.name: v for v in UNITS[unit].interface if v.causality != "output"}

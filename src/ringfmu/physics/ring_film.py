@@ -141,11 +141,13 @@ def solve(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float, p
     args = (profile, h0, U, hdot, mu, sigma, p_lead, p_trail)
     # flooded inlet: the flux the gap takes with its inlet at the leading edge
     h_edge = profile.gap(0.0, h0, rev)
-    # squeeze can push oil out backwards at the inlet: the flux may be negative there
-    q_lo = -abs(hdot) * profile.width
+    # squeeze, or a higher gas pressure behind the face, can push oil out backwards at the
+    # inlet: the flux may be negative there (bounded by Poiseuille flow through the edge gap)
+    back = max(p_trail - p_lead, 0.0) * h_edge**3 / (12.0 * mu * 0.5 * profile.width)
+    q_lo = -abs(hdot) * profile.width - back
     q_hi = 0.75 * U * h_edge + abs(hdot) * profile.width
     f = lambda q1: _mismatch(*args, 0.0, q1, rev)[0]
-    q_flooded = brentq(f, q_lo, q_hi, xtol=1e-18, rtol=1e-12) if f(q_lo) * f(q_hi) < 0 else q_hi
+    q_flooded = brentq(f, q_lo, q_hi, xtol=1e-20, rtol=1e-10) if f(q_lo) * f(q_hi) < 0 else q_hi
     supply = U * h_in
     x_min = min(max(0.5 * profile.width + (-profile.offset if rev else profile.offset), 0.0),
                 profile.width)
@@ -157,7 +159,14 @@ def solve(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float, p
                             h_left=h_in, scraped=0.0, p_max=max(p_lead, p_trail))
     else:  # partially flooded: the meniscus moves in until the gap takes just the supply
         g = lambda x1: _mismatch(*args, x1, supply, rev)[0]
-        xi1 = brentq(g, 0.0, x_min, xtol=1e-15, rtol=1e-12)
+        xs = np.linspace(0.0, x_min, 17)
+        gs = [g(x) for x in xs]
+        change = [j for j in range(16) if gs[j] * gs[j + 1] <= 0.0]
+        if not change:  # no meniscus position balances: the oil passes without a film
+            return FilmSolution(q=supply, xi1=profile.width, xi2=profile.width, W=0.0, F=0.0,
+                                h_left=h_in, scraped=0.0, p_max=max(p_lead, p_trail))
+        j = change[0]
+        xi1 = brentq(g, xs[j], xs[j + 1], xtol=1e-15, rtol=1e-12)
         q1 = supply
     _, (xi, h, dp, p, k) = _mismatch(*args, xi1, q1, rev)
     xi, h, dp, p = xi[:k + 1], h[:k + 1], dp[:k + 1], p[:k + 1]

@@ -65,7 +65,8 @@ def asperity_load(profile: ring_film.FaceProfile, h0: float, s: Surfaces, n: int
     return float(np.trapezoid(p, xi))
 
 
-def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max=50e-6) -> Contact:
+def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max=50e-6,
+            guess=None) -> Contact:
     """Minimum film at which film and asperities carry ``load``.
 
     Parameters
@@ -86,6 +87,8 @@ def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max
         Roughness and asperity data.
     h_max : float
         Largest film considered; a load still not reached there is an error [m].
+    guess : float, optional
+        Expected h0 (the last step's) [m]: the search starts in a bracket around it.
     """
     if not load > 0.0:
         raise ValueError(f"face load = {load:g} N/m must be positive: the ring has left the liner")
@@ -100,11 +103,19 @@ def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max
         return W_h + W_a - load
 
     lo, hi = math.log(0.05 * s.sigma), math.log(h_max)
-    if residual(hi) > 0.0:
-        raise ValueError(f"face load = {load:g} N/m is carried with more than {h_max:g} m of film")
-    if residual(lo) < 0.0:
-        raise ValueError(f"face load = {load:g} N/m exceeds what asperities carry at 0.05 sigma")
-    h0 = math.exp(brentq(residual, lo, hi, xtol=1e-12, rtol=1e-10))
+    bracket = None
+    if guess is not None and 0.05 * s.sigma < guess < h_max:
+        a, b = max(math.log(guess) - 0.3, lo), min(math.log(guess) + 0.3, hi)
+        ra, rb = residual(a), residual(b)
+        if ra > 0.0 > rb:
+            bracket = (a, b)
+    if bracket is None:
+        if residual(hi) > 0.0:
+            raise ValueError(f"face load = {load:g} N/m is carried with more than {h_max:g} m of film")
+        if residual(lo) < 0.0:
+            raise ValueError(f"face load = {load:g} N/m exceeds what asperities carry at 0.05 sigma")
+        bracket = (lo, hi)
+    h0 = math.exp(brentq(residual, *bracket, xtol=1e-10))  # h0 to 1e-10 relative
     W_h, W_a, film = parts(h0)
     sign = 1.0 if U_down > 0 else -1.0 if U_down < 0 else 0.0
     friction = (film.F if film else 0.0) + sign * s.zeta * W_a

@@ -1,0 +1,221 @@
+"""RingLinerLubrication unit: mixed lubrication, friction, scraping, the oil film on the liner.
+
+Physics: :mod:`ringfmu.physics.ring_film` (average Reynolds film, closed form of seed
+000 Eq. 3-5 where it applies), :mod:`ringfmu.physics.ring_liner` (radial equilibrium,
+Greenwood-Tripp, friction), :mod:`ringfmu.physics.liner_oil` (liner film on the base
+track and the oil-control-ring-gap streak, scraping accounts), oil of
+:mod:`ringfmu.physics.oil`.
+
+Defaults: the 95.4 mm diesel of the other units; barrel faces of seed 002 Table 1
+proportions (surface radius 180 mm, offsets), a twin-land oil control ring (seed 000);
+surfaces of seed 004 Table 4; SAE 10W40 of seed 003 Table 2; liner at 180 degC at the
+top-ring TDC falling to 120 degC at the oil ring's BDC (seed 002 assumes 200-120 degC).
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ...physics import liner_oil, oil as oil_props, ring_film, ring_liner
+from ..interface import FmiError, input_, output, parameter
+from ..slave import RingSlave
+from .crank_kinematics import BORE
+
+N_LINER_OUT = 8
+# per ring: face centre below the top-ring upper flank, face width, surface radius, offset
+_FACES = ((1.35e-3, 2.3e-3, 0.18, 0.3e-3), (9.9e-3, 1.8e-3, 0.18, 0.4e-3))
+
+
+def _params():
+    out = [BORE, parameter("stroke", 0.1049, "m", "Stroke (liner travel of the rings)",
+                           display_unit="mm", min=1e-3, max=5.0)]
+    for i, (z, b, R, e) in enumerate(_FACES, start=1):
+        out += [
+            parameter(f"z_ring{i}", z, "m", f"Face centre of ring {i} below the top-ring upper flank",
+                      display_unit="mm", min=0.0, max=0.2),
+            parameter(f"face_width{i}", b, "m", f"Running-face width of ring {i}", display_unit="mm",
+                      min=1e-4, max=0.01),
+            parameter(f"face_radius{i}", R, "m", f"Barrel radius of ring {i}'s face (a = 1/(2R))",
+                      display_unit="mm", min=1e-3, max=100.0),
+            parameter(f"face_offset{i}", e, "m", f"Barrel minimum of ring {i} below the face centre",
+                      display_unit="mm", min=-0.01, max=0.01),
+        ]
+    out += [
+        parameter("z_ring3", 18.0e-3, "m", "Centre of the oil control ring below the top-ring "
+                  "upper flank", display_unit="mm", min=0.0, max=0.3),
+        parameter("ocr_land_width", 0.3e-3, "m", "Width of each oil-control-ring land",
+                  display_unit="mm", min=1e-5, max=5e-3),
+        parameter("ocr_land_radius", 0.02, "m", "Barrel radius of the oil-control-ring lands",
+                  display_unit="mm", min=1e-4, max=100.0),
+        parameter("sigma", 0.224e-6, "m", "Composite rms roughness (seed 004 Table 4)",
+                  display_unit="um", min=1e-9, max=1e-5),
+        parameter("eta", 1.114e12, None, "Asperity summit density [1/m2]", min=1e6, max=1e16),
+        parameter("beta", 0.2e-6, "m", "Asperity summit radius", display_unit="um", min=1e-9, max=1e-2),
+        parameter("E_composite", ring_liner.Surfaces().E_c, "Pa", "Composite elastic modulus E'",
+                  min=1e8, max=1e13),
+        parameter("zeta", 0.17, None, "Asperity friction coefficient (seed 003)", min=0.0, max=1.0),
+        parameter("nu40", 91.057e-6, None, "Oil kinematic viscosity at 40 degC [m2/s]",
+                  min=1e-7, max=1e-2),
+        parameter("nu100", 14.0e-6, None, "Oil kinematic viscosity at 100 degC [m2/s]",
+                  min=1e-7, max=1e-2),
+        parameter("rho40", 866.0, "kg/m3", "Oil density at 40 degC", min=500.0, max=1500.0),
+        parameter("alpha0", 1e-8, None, "Pressure-viscosity coefficient [1/Pa]", min=0.0, max=1e-6),
+        parameter("T_liner_top", 453.15, "K", "Liner temperature at the top-ring TDC",
+                  display_unit="degC", min=250.0, max=800.0),
+        parameter("T_liner_bottom", 393.15, "K", "Liner temperature at the oil ring's BDC",
+                  display_unit="degC", min=250.0, max=800.0),
+        parameter("h_initial", 1e-6, "m", "Initial oil film on the liner", display_unit="um",
+                  min=0.0, max=1e-4),
+        parameter("h_flood", 20e-6, "m", "Oil the crankcase offers the oil ring on the upstroke",
+                  display_unit="um", min=0.0, max=1e-3),
+        parameter("h_streak", 5e-6, "m", "Streak left behind the oil control ring gap",
+                  display_unit="um", min=0.0, max=1e-3),
+        parameter("streak_width", 0.5e-3, "m", "Width of the streak (about the oil ring gap)",
+                  display_unit="mm", min=1e-5, max=0.05),
+        parameter("n_nodes", 600, None, "Liner nodes over the ring travel", min=20, max=20000),
+    ]
+    return tuple(out)
+
+
+def _io():
+    ins = [input_("x_p", 0.0, "m", "Piston position below TDC", display_unit="mm", min=0.0, max=5.0)]
+    outs = []
+    for i in (1, 2, 3):
+        ins += [input_(f"F_radial{i}", 300.0, "N/m", f"Radial face load of ring {i}", min=-1e7, max=1e7),
+                input_(f"p_above{i}", 1e5, "Pa", f"Gas pressure above ring {i}", display_unit="bar",
+                       min=1.0, max=1e9),
+                input_(f"p_below{i}", 1e5, "Pa", f"Gas pressure below ring {i}", display_unit="bar",
+                       min=1.0, max=1e9)]
+        outs += [
+            output(f"h_min{i}", "m", f"Minimum film of ring {i} (base track)", display_unit="um"),
+            output(f"W_h{i}", "N/m", f"Hydrodynamic load of ring {i}"),
+            output(f"W_a{i}", "N/m", f"Asperity load of ring {i}"),
+            output(f"F_fric{i}", "N/m", f"Friction on ring {i}, + toward the crankcase"),
+            output(f"P_fric{i}", "W", f"Friction power of ring {i}"),
+        ]
+    for i in (1, 2):
+        ins += [input_(f"q_ocr{i}", 300.0, "N/m", f"Ring {i} contact line load at the oil ring gap "
+                       f"position (RingDynamics)", min=0.0, max=1e7),
+                input_(f"clearance_ocr{i}", 0.0, "m", f"Ring {i}-liner clearance at the oil ring gap "
+                       f"position (RingDynamics)", display_unit="um", min=0.0, max=1e-3)]
+        outs += [output(f"h_min_streak{i}", "m", f"Minimum film of ring {i} on the streak",
+                        display_unit="um")]
+    outs += [
+        output("mdot_up_scrape1", "kg/s", "Top ring up-scraping (LOC)", display_unit="g/h"),
+        output("mdot_down_scrape1", "kg/s", "Top ring down-scraping (oil to the second land)",
+               display_unit="g/h"),
+        output("mdot_up_scrape2", "kg/s", "Second ring up-scraping (oil to the second land)",
+               display_unit="g/h"),
+        output("mdot_down_scrape2", "kg/s", "Second ring down-scraping (oil to the third land)",
+               display_unit="g/h"),
+        output("m_loc_scraped", "kg", "Oil released above the top ring since t = 0", display_unit="g"),
+        output("m_to_land2", "kg", "Oil released onto the second land since t = 0", display_unit="g"),
+        output("m_to_land3", "kg", "Oil released onto the third land since t = 0", display_unit="g"),
+        output("m_to_crankcase", "kg", "Oil returned by the oil ring since t = 0", display_unit="g"),
+        output("m_supplied", "kg", "Oil taken from the crankcase since t = 0", display_unit="g"),
+        output("m_liner", "kg", "Oil on the liner", display_unit="g"),
+        output("m_carried", "kg", "Oil carried in front of the rings", display_unit="g"),
+        output("m_balance", "kg", "Liner + carried + released - supplied (constant)", display_unit="g"),
+        *(output(f"h_liner{k}", "m", f"Base film on the liner at z = ({k} - 1/2) stroke / "
+                 f"{N_LINER_OUT}", display_unit="um") for k in range(1, N_LINER_OUT + 1)),
+    ]
+    return tuple(ins), tuple(outs)
+
+
+_INS, _OUTS = _io()
+
+
+class RingLinerLubrication(RingSlave):
+    """Film, friction and scraping of the three rings; the oil left on the liner."""
+
+    description = ("Ring-liner mixed lubrication (average Reynolds with Patir-Cheng factors, "
+                   "Greenwood-Tripp), friction, scraping and the liner oil film on two tracks")
+    default_experiment_times = (0.0, 0.06, 1.0 / 12000.0)
+    interface = (*_params(), *_INS, *_OUTS)
+    shared_state = ("liner", "rings", "surfaces", "oil")
+
+    def check_parameters(self):
+        problems = []
+        if self.T_liner_bottom > self.T_liner_top + 200.0:
+            problems.append(f"T_liner_bottom = {self.T_liner_bottom:g} K is far above T_liner_top")
+        if not self.nu100 < self.nu40:
+            problems.append(f"nu100 = {self.nu100:g} m2/s must be below nu40 = {self.nu40:g} m2/s")
+        if not self.z_ring1 < self.z_ring2 < self.z_ring3:
+            problems.append(f"z_ring1 < z_ring2 < z_ring3 is required; got {self.z_ring1:g}, "
+                            f"{self.z_ring2:g}, {self.z_ring3:g} m")
+        return problems
+
+    def setup(self):
+        T0, T1 = 313.15, 373.15
+        base = oil_props.Oil(mu0=self.nu40 * self.rho40, T0=T0, rho0=self.rho40,
+                             alpha0=self.alpha0, beta0=0.0)
+        mu1 = self.nu100 * float(oil_props.density(base, T1))
+        self.oil = oil_props.Oil(mu0=base.mu0, T0=T0, rho0=self.rho40, alpha0=self.alpha0,
+                                 beta0=oil_props.beta0_for(base.mu0, T0, mu1, T1))
+        faces = [ring_film.FaceProfile(getattr(self, f"face_width{i}"),
+                                       0.5 / getattr(self, f"face_radius{i}"),
+                                       getattr(self, f"face_offset{i}")) for i in (1, 2)]
+        land = ring_film.FaceProfile(self.ocr_land_width, 0.5 / self.ocr_land_radius, 0.0)
+        self.rings = (liner_oil.RingFaces(self.z_ring1, (faces[0],)),
+                      liner_oil.RingFaces(self.z_ring2, (faces[1],)),
+                      liner_oil.RingFaces(self.z_ring3, (land, land)))
+        self.surfaces = ring_liner.Surfaces(self.sigma, self.eta, self.beta, self.E_composite, self.zeta)
+        z_max = self.z_ring3 + 1.05 * self.stroke + 2e-3
+        n = int(self.n_nodes)
+        circ = math.pi * self.bore
+        self.liner = liner_oil.Liner(z_max=z_max, n_nodes=n, T_top=self.T_liner_top,
+                                     T_bottom=self.T_liner_bottom,
+                                     track_widths=(circ - self.streak_width, self.streak_width),
+                                     h_flood=self.h_flood, h_streak=self.h_streak)
+        self.film = liner_oil.initial_state(self.liner, self.h_initial)
+        self._x = self.x_p
+        self._results = None
+        self._rates = np.zeros(4)
+
+    def step(self, t, h):
+        trio = lambda n: np.array([getattr(self, f"{n}{i}") for i in (1, 2, 3)])
+        loads = trio("F_radial")
+        if np.any(loads <= 0.0):
+            i = int(np.argmax(loads <= 0.0)) + 1
+            raise FmiError(f"F_radial{i} = {loads[i - 1]:g} N/m: the ring does not press on the liner; "
+                           f"valid range > 0 N/m")
+        streak_loads = np.array([self.q_ocr1, self.q_ocr2, loads[2]])
+        streak_clear = np.array([self.clearance_ocr1, self.clearance_ocr2, 0.0])
+        try:
+            film, results = liner_oil.step(self.liner, self.rings, self.film, self.surfaces, self.oil,
+                                           self._x, self.x_p, h, loads, trio("p_above"),
+                                           trio("p_below"), streak_loads, streak_clear)
+        except ValueError as err:
+            raise FmiError(f"ring-liner contact failed at x_p = {self.x_p:g} m: {err}") from err
+        self.film, self._results, self._x = film, results, self.x_p
+        widths = np.array(self.liner.track_widths)
+        moving_up = self.film.direction[0] < 0
+        acc = np.array([[results[t][i].accumulation for t in range(2)] for i in (0, 1)]) @ widths
+        rho = self.oil.rho0
+        self._rates = rho * np.array([acc[0] if moving_up else 0.0, 0.0 if moving_up else acc[0],
+                                      acc[1] if moving_up else 0.0, 0.0 if moving_up else acc[1]])
+
+    def compute_outputs(self):
+        rho, widths = self.oil.rho0, np.array(self.liner.track_widths)
+        circ = math.pi * self.bore
+        for i in (1, 2, 3):
+            c = self._results[0][i - 1].contacts[0] if self._results and self._results[0][i - 1].contacts else None
+            values = (c.h0, c.W_h, c.W_a, c.friction, c.power * circ) if c else (0.0,) * 5
+            for name, v in zip(("h_min", "W_h", "W_a", "F_fric", "P_fric"), values):
+                setattr(self, f"{name}{i}", float(v))
+        for i in (1, 2):
+            c = self._results[1][i - 1].contacts[0] if self._results and self._results[1][i - 1].contacts else None
+            setattr(self, f"h_min_streak{i}", float(c.h0) if c else 0.0)
+        (self.mdot_up_scrape1, self.mdot_down_scrape1, self.mdot_up_scrape2,
+         self.mdot_down_scrape2) = (float(r) for r in self._rates)
+        rel = {k: float(v @ widths) * rho for k, v in self.film.released.items()}
+        self.m_loc_scraped, self.m_to_land2, self.m_to_land3 = rel["loc"], rel["land2"], rel["land3"]
+        self.m_to_crankcase, self.m_supplied = rel["crankcase"], rel["supplied"]
+        self.m_liner = float(liner_oil.liner_volume(self.liner, self.film) @ widths) * rho
+        self.m_carried = float(self.film.carried.sum(axis=1) @ widths) * rho
+        self.m_balance = float(liner_oil.balance(self.liner, self.film) @ widths) * rho
+        dz = self.liner.dz
+        for k in range(1, N_LINER_OUT + 1):
+            node = min(int((k - 0.5) * self.stroke / N_LINER_OUT / dz), self.liner.n_nodes - 1)
+            setattr(self, f"h_liner{k}", float(self.film.h[0, node]))

@@ -1,0 +1,229 @@
+"""Oil film on the liner, passed over by the three rings, with scraping accounts.
+
+The liner is a row of axial nodes (z downward from the top-ring upper flank at TDC,
+DESIGN.md) on two circumferential tracks: the base track, where the oil control ring
+leaves its own film, and the streak behind the oil control ring gap (seed 000 Fig. 6),
+where the gap leaves a thicker streak.  Each step every ring sweeps the liner between
+its old and new position (rings taken in the order the liner meets them).  The oil it
+meets, plus the oil it carries in front (accumulated earlier), is what its inlet can
+take; the film it leaves follows from the ring-liner solution
+(:mod:`ringfmu.physics.ring_liner`), never more than it has; the rest is carried on
+in front of it (seed 002 §3.5) and released where the stroke ends:
+
+* top ring moving up: into the combustion chamber, an LOC contribution (seed 000 §4.1);
+* top ring moving down: onto the second land (its oil supply, seed 000 §3.2);
+* second ring moving up: onto the second land; moving down: onto the third land;
+* oil control ring: back to the crankcase, which also floods its inlet on the upstroke.
+
+Every volume is accounted for: liner + carried + released - supplied is constant.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import oil as oil_props
+from . import ring_film, ring_liner
+
+TRACKS = ("base", "streak")
+#: where a ring's carried oil goes when its stroke ends: (moving up, moving down)
+RELEASE = (("loc", "land2"), ("land2", "land3"), ("crankcase", "crankcase"))
+
+
+@dataclass(frozen=True)
+class RingFaces:
+    """A ring's running faces: one land, or the two lands of an oil control ring.
+
+    Parameters
+    ----------
+    z : float
+        Axial position of the ring's face centre below the top-ring upper flank [m].
+    lands : tuple of FaceProfile
+        Faces from top to bottom; the load is shared equally.
+    """
+
+    z: float
+    lands: tuple
+
+
+@dataclass
+class LinerState:
+    """Film per track and node [m], carried oil per track and ring [m^2], releases [m^2]
+    (volumes per unit circumference of the track), last sliding direction per ring."""
+
+    h: np.ndarray
+    carried: np.ndarray
+    released: dict = field(default_factory=lambda: {k: np.zeros(len(TRACKS)) for k in
+                                                    ("loc", "land2", "land3", "crankcase",
+                                                     "supplied")})
+    direction: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    last_h0: dict = field(default_factory=dict)  # (track, ring, land) -> h0 of the last step
+
+
+@dataclass(frozen=True)
+class Liner:
+    """Liner geometry, temperatures and oil.
+
+    Parameters
+    ----------
+    z_max : float
+        Lowest node (oil control ring at BDC plus its width) [m].
+    n_nodes : int
+        Nodes along the liner.
+    T_top, T_bottom : float
+        Liner temperature at z = 0 and at z_max; linear in between [K].
+    track_widths : tuple of 2 float
+        Circumferential width of the base track and of the streak [m].
+    h_flood : float
+        Oil film the crankcase offers the oil control ring's lower land on the upstroke [m].
+    h_streak : float
+        Film the oil control ring gap leaves on the streak [m].
+    """
+
+    z_max: float
+    n_nodes: int = 600
+    T_top: float = 453.15
+    T_bottom: float = 393.15
+    track_widths: tuple = (0.2992, 0.5e-3)
+    h_flood: float = 20e-6
+    h_streak: float = 5e-6
+
+    @property
+    def dz(self) -> float:
+        return self.z_max / self.n_nodes
+
+    def temperature(self, z):
+        return self.T_top + (self.T_bottom - self.T_top) * np.clip(z / self.z_max, 0.0, 1.0)
+
+
+def initial_state(liner: Liner, h0: float) -> LinerState:
+    """Uniform film h0 [m] on both tracks, nothing carried."""
+    return LinerState(np.full((len(TRACKS), liner.n_nodes), float(h0)), np.zeros((len(TRACKS), 3)))
+
+
+def _sweep(liner: Liner, h: np.ndarray, z0: float, z1: float):
+    """Node fractions swept between z0 and z1 and the oil volume there [m^2]."""
+    lo, hi = min(z0, z1), max(z0, z1)
+    edges = np.arange(liner.n_nodes + 1) * liner.dz
+    frac = np.clip((np.minimum(edges[1:], hi) - np.maximum(edges[:-1], lo)) / liner.dz, 0.0, 1.0)
+    return frac, float(np.sum(frac * h) * liner.dz)
+
+
+@dataclass
+class RingResult:
+    """Per ring and track: contact of the leading land, film left [m], accumulation rate [m^2/s]."""
+
+    contacts: list
+    h_left: float
+    accumulation: float
+
+
+def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
+         oil: oil_props.Oil, x_old: float, x_new: float, dt: float, loads, p_above, p_below,
+         streak_loads, streak_clearance):
+    """Advance the liner film over one step in which the piston moves x_old -> x_new.
+
+    Parameters
+    ----------
+    liner, rings, state, surfaces, oil
+        Model data and the state (updated in a copy).
+    x_old, x_new : float
+        Piston position below TDC at the start and end of the step [m].
+    dt : float
+        Step length [s].
+    loads : array of 3
+        Radial face load of each ring [N/m].
+    p_above, p_below : array of 3
+        Gas pressures at each ring's upper and lower edge [Pa].
+    streak_loads, streak_clearance : array of 3
+        Local contact line load [N/m] and ring-liner clearance [m] of each ring where
+        the streak runs (the oil control ring gap position), from the conformability.
+
+    Returns
+    -------
+    state : LinerState
+        The new state.
+    results : list of list of RingResult
+        [track][ring].
+    """
+    h = state.h.copy()
+    last_h0 = dict(state.last_h0)
+    carried = state.carried.copy()
+    released = {k: v.copy() for k, v in state.released.items()}
+    U_down = -(x_new - x_old) / dt  # liner speed relative to the rings, + toward the crankcase
+    moving = np.sign(x_new - x_old)  # + piston going down
+    direction = state.direction.copy()
+    order = (2, 1, 0) if moving > 0 else (0, 1, 2)
+    results = [[None] * 3 for _ in TRACKS]
+    for t in range(len(TRACKS)):
+        for i in order:
+            if direction[i] != 0.0 and moving != direction[i]:  # stroke ended: release
+                side = RELEASE[i][0 if direction[i] < 0 else 1]
+                released[side][t] += carried[t, i]
+                carried[t, i] = 0.0
+            z0, z1 = rings[i].z + x_old, rings[i].z + x_new
+            L = abs(z1 - z0)
+            if L == 0.0:
+                results[t][i] = RingResult([], 0.0, 0.0)
+                continue
+            frac, met = _sweep(liner, h[t], z0, z1)
+            available = met + carried[t, i]
+            if i == 2 and moving < 0:  # the crankcase floods the oil ring's inlet
+                extra = max(liner.h_flood * L - available, 0.0)
+                released["supplied"][t] += extra
+                available += extra
+            mu = float(oil_props.viscosity(oil, liner.temperature(rings[i].z + x_new)))
+            h_in = available / L
+            contacts = []
+            for j, land in enumerate(rings[i].lands if moving < 0 else tuple(reversed(rings[i].lands))):
+                if t == 1 and i == 2:
+                    break  # the oil ring gap leaves the streak itself
+                load = loads[i] / len(rings[i].lands)
+                if t == 1:
+                    load = streak_loads[i] / len(rings[i].lands)
+                c = _land_contact(land, load, U_down, mu, p_above[i], p_below[i], h_in, surfaces,
+                                  streak_clearance[i] if t == 1 else 0.0, last_h0.get((t, i, j)))
+                last_h0[(t, i, j)] = c.h0
+                contacts.append(c)
+                h_in = min(c.film.h_left if c.film else h_in, h_in)
+            h_left = liner.h_streak if (t == 1 and i == 2 and moving < 0) else h_in
+            h_left = min(h_left, available / L) if not (i == 2 and moving < 0) else h_left
+            if i == 2 and moving < 0 and t == 1:  # the streak comes from the crankcase too
+                extra = max(h_left * L - available, 0.0)
+                released["supplied"][t] += extra
+                available += extra
+            left = h_left * L
+            h[t] += frac * (h_left - h[t])
+            new_carried = available - left
+            if i == 2:  # the oil ring returns what it scrapes to the crankcase at once
+                released["crankcase"][t] += new_carried
+                new_carried = 0.0
+            accumulation = (new_carried - carried[t, i]) / dt if i < 2 else 0.0
+            carried[t, i] = new_carried
+            results[t][i] = RingResult(contacts, h_left, accumulation)
+    direction[:] = moving if moving != 0 else direction
+    return LinerState(h, carried, released, direction, last_h0), results
+
+
+def _land_contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, clearance, guess=None):
+    """Contact of one land; with a local clearance the land floats that far off the liner."""
+    if clearance > 0.0 or load <= 0.0:
+        h0 = max(clearance, 10.0 * surfaces.sigma)
+        film = (ring_film.solve_sliding(land, h0, U_down, mu, p_top, p_bottom, h_in,
+                                        sigma=surfaces.sigma) if U_down != 0.0 else None)
+        return ring_liner.Contact(h0, film.W if film else 0.0, 0.0, film.F if film else 0.0,
+                                  abs((film.F if film else 0.0) * U_down), film)
+    return ring_liner.contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, guess=guess)
+
+
+def liner_volume(liner: Liner, state: LinerState) -> np.ndarray:
+    """Oil on the liner per track, per unit circumference [m^2]."""
+    return state.h.sum(axis=1) * liner.dz
+
+
+def balance(liner: Liner, state: LinerState) -> np.ndarray:
+    """Liner + carried + released - supplied per track [m^2]; constant in time."""
+    r = state.released
+    return (liner_volume(liner, state) + state.carried.sum(axis=1) + r["loc"] + r["land2"]
+            + r["land3"] + r["crankcase"] - r["supplied"])

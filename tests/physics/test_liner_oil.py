@@ -1,0 +1,67 @@
+"""Liner oil film passed over by the rings: mass conservation and where scraped oil goes."""
+import math
+
+import numpy as np
+import pytest
+
+from ringfmu.physics import kinematics as k
+from ringfmu.physics import liner_oil as lo
+from ringfmu.physics import oil, ring_film as rf, ring_liner as rl
+
+GEOM = k.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
+OMEGA = 2000 * math.pi / 30
+RINGS = (lo.RingFaces(1.35e-3, (rf.FaceProfile(2.3e-3, 0.5 / 0.18, 0.3e-3),)),
+         lo.RingFaces(9.9e-3, (rf.FaceProfile(1.8e-3, 0.5 / 0.18, 0.4e-3),)),
+         lo.RingFaces(18e-3, (rf.FaceProfile(0.3e-3, 25.0),) * 2))
+LINER = lo.Liner(z_max=18e-3 + 1.05 * 0.1049 + 2e-3, n_nodes=300)
+
+
+def run(cycles=1, step_deg=2.0, h_init=3e-6):
+    state = lo.initial_state(LINER, h_init)
+    out = []
+    x_old = k.piston_motion(GEOM, 0.0, OMEGA)[0]
+    dt = math.radians(step_deg) / OMEGA
+    for n in range(1, int(cycles * 720 / step_deg) + 1):
+        th = n * step_deg
+        x = k.piston_motion(GEOM, math.radians(th), OMEGA)[0]
+        p = 1e5 + 100e5 * math.exp(-(((th % 720) - 365) / 25) ** 2)
+        load = 300 + 2.5e-3 * p
+        state, res = lo.step(LINER, RINGS, state, rl.Surfaces(), oil.sae_10w40(), x_old, x, dt,
+                             np.array([load, 300.0, 600.0]), np.array([p, 1e5, 1e5]),
+                             np.full(3, 1e5), np.array([load, 300.0, 600.0]), np.zeros(3))
+        x_old = x
+        out.append((th, state, res))
+    return out
+
+
+@pytest.fixture(scope="module")
+def cycle():
+    return run()
+
+
+def test_oil_on_liner_plus_carried_plus_released_is_conserved(cycle):
+    start = lo.balance(LINER, lo.initial_state(LINER, 3e-6))
+    for _, state, _ in cycle:
+        np.testing.assert_allclose(lo.balance(LINER, state), start, rtol=1e-9)
+    end = cycle[-1][1]
+    moved = sum(v.sum() for v in end.released.values())
+    assert moved > 1e-3 * start.sum()  # oil did move between the accounts
+
+
+def test_scraped_oil_goes_where_the_stroke_takes_it(cycle):
+    end = cycle[-1][1]
+    r = end.released
+    assert r["land2"][0] > 0 and r["crankcase"][0] > 0 and r["supplied"][0] > 0
+    # the streak is thicker than the base film: more oil per unit width reaches the second land
+    assert r["land2"][1] > r["land2"][0]
+    # the top ring carries oil up only on upstrokes, down only on downstrokes
+    for th, state, res in cycle:
+        acc = res[0][0].accumulation
+        if acc > 0 and 0 < th % 720 < 170:  # intake stroke: piston moving down
+            assert state.direction[0] > 0
+
+
+def test_film_left_behind_the_oil_ring_is_its_own_on_the_base_and_the_streak_on_the_gap(cycle):
+    th, state, res = next(c for c in cycle if 200 < c[0] < 300)  # compression: moving up
+    assert res[1][2].h_left == pytest.approx(LINER.h_streak)
+    assert 0 < res[0][2].h_left < LINER.h_streak
