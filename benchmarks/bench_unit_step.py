@@ -43,6 +43,9 @@ DRIVERS = {
     "EngineCycle": {"theta": theta},
     "GasNetwork": {"p_cyl": lambda i: TABLE.state(theta(i))[0],
                    "T_cyl": lambda i: TABLE.state(theta(i))[1]},
+    "RingLinerLubrication": {"x_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[0],
+                             "F_radial1": lambda i: 300.0 + 2.5e-3 * TABLE.state(theta(i))[0],
+                             "p_above1": lambda i: TABLE.state(theta(i))[0]},
     "RingDynamics": {"p_above1": lambda i: TABLE.state(theta(i))[0],
                      "p_behind1": lambda i: TABLE.state(theta(i))[0],
                      "a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2]},
@@ -76,6 +79,8 @@ def physics_run(name):
         return run
     if name == "RingDynamics":
         return ring_physics_run()
+    if name == "RingLinerLubrication":
+        return lubrication_physics_run()
     slave = UNITS["GasNetwork"](instance_name="geometry", resources=".")
     slave.setup_experiment(0.0)
     slave.enter_initialization_mode()
@@ -136,6 +141,30 @@ def ring_physics_run():
     return run
 
 
+def lubrication_physics_run():
+    """The liner-film step of the three rings, called directly with the unit's defaults."""
+    from ringfmu.physics import liner_oil
+
+    slave = UNITS["RingLinerLubrication"](instance_name="data", resources=".")
+    slave.setup_experiment(0.0)
+    slave.enter_initialization_mode()
+    slave.exit_initialization_mode()
+    st = [slave.film, k.piston_motion(GEOM, 0.0, OMEGA)[0]]
+    clock = [0]
+
+    def run(n):
+        for _ in range(n):
+            i = clock[0] = clock[0] + 1
+            x = k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[0]
+            p = TABLE.state(theta(i))[0]
+            loads = np.array([300.0 + 2.5e-3 * p, 300.0, 300.0])
+            st[0], _ = liner_oil.step(slave.liner, slave.rings, st[0], slave.surfaces, slave.oil,
+                                      st[1], x, H, loads, np.array([p, 1e5, 1e5]), np.full(3, 1e5),
+                                      np.array([300.0, 300.0, 300.0]), np.zeros(3))
+            st[1] = x
+    return run
+
+
 def map_init_time():
     """Seconds to build the conformability maps of the default RingDynamics."""
     slave = UNITS["RingDynamics"](instance_name="maps", resources=".")
@@ -184,7 +213,8 @@ def main():
         print(f"{'unit':16s} {'physics':>10s} {'slave':>10s} {'fmi':>10s}  fmi/physics  fmi/slave")
         for path in paths:
             run, fmu = fmi_run(path, str(Path(tmp) / path.stem))
-            n = args.steps if path.stem not in ("GasNetwork", "RingDynamics") else max(args.steps // 10, 50)
+            n = {"GasNetwork": max(args.steps // 10, 50), "RingDynamics": max(args.steps // 10, 50),
+                 "RingLinerLubrication": max(args.steps // 50, 20)}.get(path.stem, args.steps)
             t_phys = best(physics_run(path.stem), n)
             t_slave = best(slave_run(path.stem), n)
             t_fmi = best(run, n)
