@@ -52,6 +52,17 @@ DRIVERS = {
 }
 
 
+def initialized(name, **params):
+    """A unit's slave object, initialized with its defaults (and ``params``)."""
+    slave = UNITS[name](instance_name="bench", resources=".")
+    slave.setup_experiment(0.0)
+    slave.enter_initialization_mode()
+    for key, value in params.items():
+        setattr(slave, key, value)
+    slave.exit_initialization_mode()
+    return slave
+
+
 def best(fn, steps, repeats=3):
     times = []
     for _ in range(repeats):
@@ -81,10 +92,7 @@ def physics_run(name):
         return ring_physics_run()
     if name == "RingLinerLubrication":
         return lubrication_physics_run()
-    slave = UNITS["GasNetwork"](instance_name="geometry", resources=".")
-    slave.setup_experiment(0.0)
-    slave.enter_initialization_mode()
-    slave.exit_initialization_mode()
+    slave = initialized("GasNetwork")
     net, t_land = slave.net, slave._t_land()
     st = [slave.state, TABLE.state(0.0)[0]]
     clock = [0]
@@ -118,10 +126,7 @@ def ring_physics_run():
     """Axial motion, twist and map lookup of three rings, called directly."""
     from ringfmu.physics import ring_axial as ra
 
-    slave = UNITS["RingDynamics"](instance_name="maps", resources=".")
-    slave.setup_experiment(0.0)
-    slave.enter_initialization_mode()
-    slave.exit_initialization_mode()
+    slave = initialized("RingDynamics")
     states = [ra.AxialState() for _ in range(3)]
     clock = [0]
 
@@ -145,10 +150,7 @@ def lubrication_physics_run():
     """The liner-film step of the three rings, called directly with the unit's defaults."""
     from ringfmu.physics import liner_oil
 
-    slave = UNITS["RingLinerLubrication"](instance_name="data", resources=".")
-    slave.setup_experiment(0.0)
-    slave.enter_initialization_mode()
-    slave.exit_initialization_mode()
+    slave = initialized("RingLinerLubrication")
     st = [slave.film, k.piston_motion(GEOM, 0.0, OMEGA)[0]]
     clock = [0]
 
@@ -167,12 +169,8 @@ def lubrication_physics_run():
 
 def map_init_time():
     """Seconds to build the conformability maps of the default RingDynamics."""
-    slave = UNITS["RingDynamics"](instance_name="maps", resources=".")
-    slave.setup_experiment(0.0)
-    slave.enter_initialization_mode()
-    slave.dist_amp1 = 10e-6
     t0 = time.perf_counter()
-    slave.exit_initialization_mode()
+    initialized("RingDynamics", dist_amp1=10e-6)
     return time.perf_counter() - t0
 
 
@@ -193,10 +191,7 @@ def fmi_run(path, workdir):
 
 def slave_run(name):
     cls = UNITS[name]
-    s = cls(instance_name="bench", resources=".")
-    s.setup_experiment(0.0)
-    s.enter_initialization_mode()
-    s.exit_initialization_mode()
+    s = initialized(name)
     by_name = {v.name: i for i, v in enumerate(cls.interface)}
     drivers = DRIVERS[name]
     outs = [i for i, v in enumerate(cls.interface) if v.causality == "output" and v.type is float]
