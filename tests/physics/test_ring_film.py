@@ -77,3 +77,29 @@ def test_closed_form_equals_the_numerical_solve_where_both_apply(offset, reverse
     assert cf.q == pytest.approx(num.q, rel=1e-4)
     assert cf.F == pytest.approx(num.F, rel=1e-2, abs=1e-9)
     assert cf.xi1 == pytest.approx(num.xi1, abs=1e-6)
+
+
+def test_barus_viscosity_raises_the_load_and_vanishes_with_alpha():
+    args = (FACE, 1e-6, 10.0, 0.01, 1e5, 1e5, 1e-3)
+    iso = rf.solve(*args)
+    assert rf.solve(*args, alpha=1e-14).W == pytest.approx(iso.W, rel=1e-5)
+    piezo = rf.solve(*args, alpha=1e-8)
+    assert piezo.W > iso.W and piezo.p_max > iso.p_max
+    cf = rf.solve_closed_form(*args, alpha=1e-8)
+    assert cf.W == pytest.approx(piezo.W, rel=2e-3)
+
+
+def test_pure_squeeze_carries_a_load_proportional_to_the_approach_speed():
+    a = rf.solve(FACE, 1e-6, 0.0, 0.01, 1e5, 1e5, 1e-3, hdot=-1e-4)
+    b = rf.solve(FACE, 1e-6, 0.0, 0.01, 1e5, 1e5, 1e-3, hdot=-2e-4)
+    assert a.W > 0 and b.W == pytest.approx(2 * a.W, rel=1e-3)
+    assert a.F == pytest.approx(0.0, abs=1e-9 * a.W)  # no sliding, only the symmetric squeeze
+
+
+def test_taper_face_passes_oil_up_and_scrapes_it_down():
+    # a nearly flat face whose minimum is at its lower edge, receding upward
+    taper = rf.FaceProfile(width=1.8e-3, curvature=0.2, offset=0.9e-3, taper=0.01)
+    up = rf.solve_sliding(taper, 1e-6, 5.0, 0.01, 1e5, 1e5, h_in=3e-6)     # piston moving up
+    down = rf.solve_sliding(taper, 1e-6, -5.0, 0.01, 1e5, 1e5, h_in=3e-6)  # piston moving down
+    assert up.h_left > 1.5 * down.h_left
+    assert down.scraped > up.scraped

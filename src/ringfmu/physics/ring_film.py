@@ -43,18 +43,25 @@ class FaceProfile:
         Parabolic coefficient a of h = h0 + a (x - x_min)^2 [1/m].
     offset : float
         Position of the profile minimum from the face centre toward the crankcase [m].
+    taper : float
+        Slope by which the face recedes above its minimum (taper-faced rings) [-].
     """
 
     width: float
     curvature: float
     offset: float = 0.0
+    taper: float = 0.0
 
     def gap(self, xi, h0, reverse=False):
         """Gap at face coordinate xi from the leading edge [m]; ``reverse`` when the
         leading edge is the lower (crankcase-side) edge."""
         x = xi - 0.5 * self.width  # from the centre, toward the trailing edge
         x_min = -self.offset if reverse else self.offset
-        return h0 + self.curvature * (x - x_min) ** 2
+        h = h0 + self.curvature * (x - x_min) ** 2
+        if self.taper:
+            above = (x - x_min) if reverse else (x_min - x)  # distance above the minimum
+            h = h + self.taper * np.maximum(above, 0.0)
+        return h
 
 
 @dataclass
@@ -74,7 +81,7 @@ class FilmSolution:
     p_max: float
 
 
-def _pressure(profile, h0, U, hdot, mu, sigma, p1, xi1, q1, reverse, n=N_GRID):
+def _pressure(profile, h0, U, hdot, mu, sigma, p1, xi1, q1, reverse, alpha=0.0, n=N_GRID):
     xi = np.linspace(xi1, profile.width, n)
     h = profile.gap(xi, h0, reverse)
     if sigma > 0.0:
@@ -85,7 +92,18 @@ def _pressure(profile, h0, U, hdot, mu, sigma, p1, xi1, q1, reverse, n=N_GRID):
     q = q1 - hdot * (xi - xi1)
     dp = 12.0 * mu * (0.5 * U * (h + hs) - q) / (px * h**3)
     p = p1 + np.concatenate([[0.0], np.cumsum(0.5 * (dp[1:] + dp[:-1]) * np.diff(xi))])
+    if alpha:  # Barus viscosity: p above is the reduced pressure of the isoviscous problem
+        p, dp = _barus(p, dp, p1, alpha)
     return xi, h, dp, p
+
+
+def _barus(p_iso, dp_iso, p1, alpha):
+    """Real pressure and gradient from the reduced (isoviscous) ones for mu = mu1 e^(alpha (p - p1))."""
+    arg = 1.0 - alpha * (p_iso - p1)
+    # beyond 1/alpha the viscosity locks: a trial flux of the root search gets a huge pressure
+    ok = arg > 0.0
+    safe = np.where(ok, arg, 1.0)
+    return np.where(ok, p1 - np.log(safe) / alpha, 1e300), np.where(ok, dp_iso / safe, 1e300)
 
 
 def _exit(xi, dp, p):
@@ -99,14 +117,15 @@ def _exit(xi, dp, p):
     return first_neg + int(after[0]) if after.size else len(xi) - 1
 
 
-def _mismatch(profile, h0, U, hdot, mu, sigma, p1, p2, xi1, q1, reverse):
-    xi, h, dp, p = _pressure(profile, h0, U, hdot, mu, sigma, p1, xi1, q1, reverse)
+def _mismatch(profile, h0, U, hdot, mu, sigma, p1, p2, xi1, q1, reverse, alpha=0.0):
+    xi, h, dp, p = _pressure(profile, h0, U, hdot, mu, sigma, p1, xi1, q1, reverse, alpha)
     k = _exit(xi, dp, p)
     return p[k] - p2, (xi, h, dp, p, k)
 
 
 def solve(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float, p_trail: float,
-          h_in: float, hdot: float = 0.0, sigma: float = 0.0, reverse: bool = False) -> FilmSolution:
+          h_in: float, hdot: float = 0.0, sigma: float = 0.0, reverse: bool = False,
+          alpha: float = 0.0) -> FilmSolution:
     """Steady (plus squeeze) film of a ring face.
 
     Parameters
@@ -130,13 +149,15 @@ def solve(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float, p
         Composite roughness; 0 for smooth surfaces (no flow factors) [m].
     reverse : bool
         The leading edge is the lower (crankcase-side) edge of the face.
+    alpha : float
+        Pressure-viscosity coefficient of Barus' law, mu the viscosity at p_lead [1/Pa].
 
     Returns
     -------
     FilmSolution
     """
-    if not (h0 > 0.0 and U > 0.0 and mu > 0.0):
-        raise ValueError(f"film needs h0 > 0, U > 0, mu > 0; got h0 = {h0:g}, U = {U:g}, mu = {mu:g}")
+    if not (h0 > 0.0 and U >= 0.0 and mu > 0.0):
+        raise ValueError(f"film needs h0 > 0, U >= 0, mu > 0; got h0 = {h0:g}, U = {U:g}, mu = {mu:g}")
     rev = reverse
     args = (profile, h0, U, hdot, mu, sigma, p_lead, p_trail)
     # flooded inlet: the flux the gap takes with its inlet at the leading edge
@@ -146,8 +167,10 @@ def solve(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float, p
     back = max(p_trail - p_lead, 0.0) * h_edge**3 / (12.0 * mu * 0.5 * profile.width)
     q_lo = -abs(hdot) * profile.width - back
     q_hi = 0.75 * U * h_edge + abs(hdot) * profile.width
-    f = lambda q1: _mismatch(*args, 0.0, q1, rev)[0]
-    q_flooded = brentq(f, q_lo, q_hi, xtol=1e-20, rtol=1e-10) if f(q_lo) * f(q_hi) < 0 else q_hi
+    f = lambda q1: _mismatch(*args, 0.0, q1, rev, alpha)[0]
+    f_lo, f_hi = f(q_lo), f(q_hi)
+    q_flooded = (brentq(f, q_lo, q_hi, xtol=1e-20, rtol=1e-10)
+                 if np.sign(f_lo) != np.sign(f_hi) else q_hi)
     supply = U * h_in
     x_min = min(max(0.5 * profile.width + (-profile.offset if rev else profile.offset), 0.0),
                 profile.width)
@@ -158,7 +181,7 @@ def solve(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float, p
         return FilmSolution(q=supply, xi1=profile.width, xi2=profile.width, W=0.0, F=0.0,
                             h_left=h_in, scraped=0.0, p_max=max(p_lead, p_trail))
     else:  # partially flooded: the meniscus moves in until the gap takes just the supply
-        g = lambda x1: _mismatch(*args, x1, supply, rev)[0]
+        g = lambda x1: _mismatch(*args, x1, supply, rev, alpha)[0]
         xs = np.linspace(0.0, x_min, 17)
         gs = [g(x) for x in xs]
         change = [j for j in range(16) if gs[j] * gs[j + 1] <= 0.0]
@@ -168,15 +191,17 @@ def solve(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float, p
         j = change[0]
         xi1 = brentq(g, xs[j], xs[j + 1], xtol=1e-15, rtol=1e-12)
         q1 = supply
-    _, (xi, h, dp, p, k) = _mismatch(*args, xi1, q1, rev)
+    _, (xi, h, dp, p, k) = _mismatch(*args, xi1, q1, rev, alpha)
     xi, h, dp, p = xi[:k + 1], h[:k + 1], dp[:k + 1], p[:k + 1]
     # load above the gas pressure, varying linearly over the face from p_lead to p_trail
     lin = p_lead + (p_trail - p_lead) * xi / profile.width
     W = float(np.trapezoid(p - lin, xi)) + _gas_outside(profile, xi1, xi[-1], p_lead, p_trail)
-    tau = mu * U / h + 0.5 * h * dp  # shear on the ring surface in the liner direction
+    mu_p = mu * np.exp(alpha * (p - p_lead)) if alpha else mu
+    tau = mu_p * U / h + 0.5 * h * dp  # shear on the ring surface in the liner direction
     F = float(np.trapezoid(tau, xi))
     q_exit = q1 - hdot * (xi[-1] - xi1)
-    return FilmSolution(q=q1, xi1=xi1, xi2=float(xi[-1]), W=W, F=F, h_left=q_exit / U,
+    return FilmSolution(q=q1, xi1=xi1, xi2=float(xi[-1]), W=W, F=F,
+                        h_left=q_exit / U if U > 0.0 else h_in,
                         scraped=supply - q1, p_max=float(p.max()))
 
 
@@ -185,7 +210,8 @@ SMOOTH_H = 6.0
 
 
 def solve_sliding(profile: FaceProfile, h0: float, U_down: float, mu: float, p_top: float,
-                  p_bottom: float, h_in: float, hdot: float = 0.0, sigma: float = 0.0):
+                  p_bottom: float, h_in: float, hdot: float = 0.0, sigma: float = 0.0,
+                  alpha: float = 0.0):
     """Film for a liner sliding at U_down relative to the ring, + toward the crankcase
     (the piston moving up): the oil then arrives at the upper edge.  Returns the
     FilmSolution with F signed as the friction on the ring, + toward the crankcase.
@@ -193,15 +219,13 @@ def solve_sliding(profile: FaceProfile, h0: float, U_down: float, mu: float, p_t
     The closed form of seed 000 Eq. 3-5 (:func:`solve_closed_form`) serves where it
     applies: no squeeze and h0 > SMOOTH_H sigma; elsewhere the numerical solve.
     """
-    if U_down == 0.0:
-        raise ValueError("U_down = 0: a film without sliding needs the squeeze solution")
-    down = U_down > 0.0
+    down = U_down >= 0.0
     args = (profile, h0, abs(U_down), mu, p_top if down else p_bottom,
             p_bottom if down else p_top, h_in)
-    if hdot == 0.0 and h0 > SMOOTH_H * sigma:
-        sol = solve_closed_form(*args, reverse=not down)
+    if hdot == 0.0 and U_down != 0.0 and h0 > SMOOTH_H * sigma and not profile.taper:
+        sol = solve_closed_form(*args, reverse=not down, alpha=alpha)
     else:
-        sol = solve(*args, hdot, sigma, reverse=not down)
+        sol = solve(*args, hdot, sigma, reverse=not down, alpha=alpha)
     sol.F = sol.F if down else -sol.F
     return sol
 
@@ -218,7 +242,8 @@ def _I4(t):
 
 
 def solve_closed_form(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float,
-                      p_trail: float, h_in: float, reverse: bool = False) -> FilmSolution:
+                      p_trail: float, h_in: float, reverse: bool = False,
+                      alpha: float = 0.0) -> FilmSolution:
     """Smooth parabolic film in closed form (seed 000 Eq. 3-5), flooded or starved.
 
     With x = s tan(theta), s = sqrt(h0/a), h = h0 sec^2(theta):
@@ -235,7 +260,8 @@ def solve_closed_form(profile: FaceProfile, h0: float, U: float, mu: float, p_le
     x_min = 0.5 * b + (-profile.offset if reverse else profile.offset)
     ta, tb = math.atan((0.0 - x_min) / sq), math.atan((b - x_min) / sq)
     k = 6.0 * mu * U * sq / h0**2
-    dp = p_lead - p_trail
+    # with Barus' law the closed form holds for the reduced pressure (1 - e^(-alpha dp)) / alpha
+    dp = -(1.0 - math.exp(-alpha * (p_trail - p_lead))) / alpha if alpha else p_lead - p_trail
 
     def exit_residual(t2, t1, hs_over_h0):
         return dp + k * ((_I2(t2) - _I2(t1)) - hs_over_h0 * (_I4(t2) - _I4(t1)))
@@ -269,10 +295,15 @@ def solve_closed_form(profile: FaceProfile, h0: float, U: float, mu: float, p_le
     xi = x + x_min
     h = h0 / np.cos(th) ** 2
     p = p_lead + k * ((_I2(th) - _I2(t1)) - hs * (_I4(th) - _I4(t1)))
+    mu_p = mu
+    if alpha:
+        p, _ = _barus(p, p, p_lead, alpha)
+        mu_p = mu * np.exp(alpha * (p - p_lead))
     lin = p_lead + (p_trail - p_lead) * xi / b
     xi1, xi2 = sq * math.tan(t1) + x_min, sq * math.tan(t2) + x_min
     W = float(np.sum((p - lin) * dx * wq)) + _gas_outside(profile, xi1, xi2, p_lead, p_trail)
-    tau = mu * U / h + 3.0 * mu * U * (h - hs * h0) / h**2
+    # Couette plus Poiseuille shear; the real pressure gradient is mu_p / mu times the reduced one
+    tau = mu_p * U / h + 3.0 * mu_p * U * (h - hs * h0) / h**2
     F = float(np.sum(tau * dx * wq))
     return FilmSolution(q=q, xi1=xi1, xi2=xi2, W=W, F=F, h_left=q / U, scraped=supply - q,
                         p_max=float(max(p.max(), p_lead, p_trail)))
