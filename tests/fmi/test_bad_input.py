@@ -201,12 +201,12 @@ def test_negative_roughness_or_viscosity_is_refused(lubrication, values, text):
     assert any(text in m for m in lubrication.errors()), lubrication.errors()
 
 
-def test_a_ring_load_that_does_not_press_on_the_liner_is_refused(lubrication):
+def test_a_collapsed_ring_leaves_the_oil_alone(lubrication):
     lubrication.initialize()
-    lubrication.set(x_p=1e-4, F_radial2=-50.0)
-    with pytest.raises(FMICallException):
-        lubrication.fmu.doStep(0.0, 1e-4)
-    assert any("F_radial2 = -50 N/m" in m and "valid range > 0 N/m" in m for m in lubrication.errors())
+    lubrication.set(x_p=1e-4, F_radial2=-50.0)  # face pressure above back pressure + tension
+    lubrication.fmu.doStep(0.0, 1e-4)
+    assert lubrication.get("F_fric2") == 0.0 and lubrication.get("W_a2") == 0.0
+    assert lubrication.get("F_fric1") != 0.0 and lubrication.errors() == []
 
 
 def test_nan_load_is_refused(lubrication):

@@ -51,9 +51,10 @@ def test_oil_on_liner_plus_carried_plus_released_is_conserved(cycle):
 def test_scraped_oil_goes_where_the_stroke_takes_it(cycle):
     end = cycle[-1][1]
     r = end.released
-    assert r["land2"][0] > 0 and r["crankcase"][0] > 0 and r["supplied"][0] > 0
-    # the streak is thicker than the base film: more oil per unit width reaches the second land
-    assert r["land2"][1] > r["land2"][0]
+    assert r["crankcase"][0] > 0 and r["supplied"][0] > 0
+    # the streak is thicker than the base film: the second ring down-scrapes more of it onto
+    # the third land, per unit width
+    assert r["land3"][1] > 100 * r["land3"][0]
     # the top ring carries oil up only on upstrokes, down only on downstrokes
     for th, state, res in cycle:
         acc = res[0][0].accumulation

@@ -183,7 +183,8 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
                 if t == 1:
                     load = streak_loads[i] / len(rings[i].lands)
                 c = _land_contact(land, load, U_down, mu, p_above[i], p_below[i], h_in, surfaces,
-                                  streak_clearance[i] if t == 1 else 0.0, last_h0.get((t, i, j)))
+                                  streak_clearance[i] if t == 1 else 0.0, last_h0.get((t, i, j)),
+                                  dt, oil.alpha0)
                 last_h0[(t, i, j)] = c.h0
                 contacts.append(c)
                 h_in = min(c.film.h_left if c.film else h_in, h_in)
@@ -206,15 +207,20 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
     return LinerState(h, carried, released, direction, last_h0), results
 
 
-def _land_contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, clearance, guess=None):
-    """Contact of one land; with a local clearance the land floats that far off the liner."""
-    if clearance > 0.0 or load <= 0.0:
+def _land_contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, clearance, h_last=None,
+                  dt=None, alpha=0.0):
+    """Contact of one land; with a local clearance the land floats that far off the liner,
+    with no load (the ring collapsed radially) it leaves the oil alone."""
+    if load <= 0.0:
+        return ring_liner.Contact(max(h_in, clearance), 0.0, 0.0, 0.0, 0.0, None)
+    if clearance > 0.0:
         h0 = max(clearance, 10.0 * surfaces.sigma)
         film = (ring_film.solve_sliding(land, h0, U_down, mu, p_top, p_bottom, h_in,
                                         sigma=surfaces.sigma) if U_down != 0.0 else None)
         return ring_liner.Contact(h0, film.W if film else 0.0, 0.0, film.F if film else 0.0,
                                   abs((film.F if film else 0.0) * U_down), film)
-    return ring_liner.contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, guess=guess)
+    return ring_liner.contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces,
+                              guess=h_last, h_prev=h_last, dt=dt, alpha=alpha)
 
 
 def liner_volume(liner: Liner, state: LinerState) -> np.ndarray:

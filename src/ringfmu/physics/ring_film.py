@@ -184,7 +184,7 @@ def solve(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float, p
         g = lambda x1: _mismatch(*args, x1, supply, rev, alpha)[0]
         xs = np.linspace(0.0, x_min, 17)
         gs = [g(x) for x in xs]
-        change = [j for j in range(16) if gs[j] * gs[j + 1] <= 0.0]
+        change = [j for j in range(16) if np.sign(gs[j]) != np.sign(gs[j + 1]) or gs[j] == 0.0]
         if not change:  # no meniscus position balances: the oil passes without a film
             return FilmSolution(q=supply, xi1=profile.width, xi2=profile.width, W=0.0, F=0.0,
                                 h_left=h_in, scraped=0.0, p_max=max(p_lead, p_trail))
@@ -196,7 +196,7 @@ def solve(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float, p
     # load above the gas pressure, varying linearly over the face from p_lead to p_trail
     lin = p_lead + (p_trail - p_lead) * xi / profile.width
     W = float(np.trapezoid(p - lin, xi)) + _gas_outside(profile, xi1, xi[-1], p_lead, p_trail)
-    mu_p = mu * np.exp(alpha * (p - p_lead)) if alpha else mu
+    mu_p = mu * np.exp(np.minimum(alpha * (p - p_lead), 700.0)) if alpha else mu
     tau = mu_p * U / h + 0.5 * h * dp  # shear on the ring surface in the liner direction
     F = float(np.trapezoid(tau, xi))
     q_exit = q1 - hdot * (xi[-1] - xi1)

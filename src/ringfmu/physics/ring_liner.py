@@ -65,8 +65,12 @@ def asperity_load(profile: ring_film.FaceProfile, h0: float, s: Surfaces, n: int
     return float(np.trapezoid(p, xi))
 
 
+#: below this sliding speed the squeeze film of the approaching ring is resolved [m/s]
+U_SQUEEZE = 1.0
+
+
 def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max=50e-6,
-            guess=None) -> Contact:
+            guess=None, h_prev=None, dt=None, alpha=0.0) -> Contact:
     """Minimum film at which film and asperities carry ``load``.
 
     Parameters
@@ -89,13 +93,24 @@ def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max
         Largest film considered; a load still not reached there is an error [m].
     guess : float, optional
         Expected h0 (the last step's) [m]: the search starts in a bracket around it.
+    h_prev, dt : float, optional
+        Minimum film at the start of the step [m] and the step [s]: near the dead
+        centres (|U| < U_SQUEEZE) the film then carries the load with its squeeze term,
+        dh0/dt = (h0 - h_prev) / dt (implicit Euler), the squeeze-film dynamics that
+        keeps the ring off the liner through the reversal.
+    alpha : float
+        Pressure-viscosity coefficient (Barus) [1/Pa].
     """
     if not load > 0.0:
         raise ValueError(f"face load = {load:g} N/m must be positive: the ring has left the liner")
 
+    squeeze = h_prev is not None and dt and abs(U_down) < U_SQUEEZE
+
     def parts(h0):
+        hdot = (h0 - h_prev) / dt if squeeze else 0.0
         film = (ring_film.solve_sliding(profile, h0, U_down, mu, p_top, p_bottom, h_in,
-                                        sigma=s.sigma) if U_down != 0.0 else None)
+                                        hdot=hdot, sigma=s.sigma, alpha=alpha)
+                if U_down != 0.0 or hdot != 0.0 else None)
         return (film.W if film else 0.0), asperity_load(profile, h0, s), film
 
     def residual(log_h):

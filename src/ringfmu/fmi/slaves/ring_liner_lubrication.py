@@ -175,11 +175,7 @@ class RingLinerLubrication(RingSlave):
 
     def step(self, t, h):
         trio = lambda n: np.array([getattr(self, f"{n}{i}") for i in (1, 2, 3)])
-        loads = trio("F_radial")
-        if np.any(loads <= 0.0):
-            i = int(np.argmax(loads <= 0.0)) + 1
-            raise FmiError(f"F_radial{i} = {loads[i - 1]:g} N/m: the ring does not press on the liner; "
-                           f"valid range > 0 N/m")
+        loads = trio("F_radial")  # <= 0: the ring has collapsed radially and leaves the oil alone
         streak_loads = np.array([self.q_ocr1, self.q_ocr2, loads[2]])
         streak_clear = np.array([self.clearance_ocr1, self.clearance_ocr2, 0.0])
         try:
