@@ -18,8 +18,8 @@ from ..fmi.si_units import to_si
 #: scenario name -> names of the FMU variables it sets
 ENGINE_ALIASES = {"speed": ("speed", "omega")}
 #: the units a scenario runs unless its [system] units says otherwise, in coupling order
-#: (RingLinerLubrication is not coupled into the master yet)
-DEFAULT_SYSTEM = ("CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics")
+DEFAULT_SYSTEM = ("CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics",
+                  "RingLinerLubrication")
 #: the coupling of the present units: (source unit, output, target unit, input)
 CONNECTIONS = (
     ("CrankKinematics", "theta", "EngineCycle", "theta"),
@@ -31,6 +31,14 @@ CONNECTIONS = (
     # ring positions go back to the gas network: it uses them one step later (Gauss-Seidel)
     *((("RingDynamics", f"{q}{i}", "GasNetwork", f"{q}{i}") for i in (1, 2, 3)
        for q in ("lift", "twist"))),
+    ("CrankKinematics", "x_p", "RingLinerLubrication", "x_p"),
+    *((("RingDynamics", f"F_radial{i}", "RingLinerLubrication", f"F_radial{i}") for i in (1, 2, 3))),
+    *((("GasNetwork", f"p_{side}{i}", "RingLinerLubrication", f"p_{side}{i}")
+       for i in (1, 2, 3) for side in ("above", "below"))),
+    *((("RingDynamics", f"{q}_ocr{i}", "RingLinerLubrication", f"{q}_ocr{i}") for i in (1, 2)
+       for q in ("q", "clearance"))),
+    # friction goes back to the ring dynamics one step later
+    *((("RingLinerLubrication", f"F_fric{i}", "RingDynamics", f"F_fric{i}") for i in (1, 2, 3))),
 )
 
 
