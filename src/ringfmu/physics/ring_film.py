@@ -103,7 +103,7 @@ def _barus(p_iso, dp_iso, p1, alpha):
     # beyond 1/alpha the viscosity locks: a trial flux of the root search gets a huge pressure
     ok = arg > 0.0
     safe = np.where(ok, arg, 1.0)
-    return np.where(ok, p1 - np.log(safe) / alpha, 1e300), np.where(ok, dp_iso / safe, 1e300)
+    return np.where(ok, p1 - np.log(safe) / alpha, 1e30), np.where(ok, dp_iso / safe, 1e30)
 
 
 def _exit(xi, dp, p):
@@ -196,7 +196,7 @@ def solve(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float, p
     # load above the gas pressure, varying linearly over the face from p_lead to p_trail
     lin = p_lead + (p_trail - p_lead) * xi / profile.width
     W = float(np.trapezoid(p - lin, xi)) + _gas_outside(profile, xi1, xi[-1], p_lead, p_trail)
-    mu_p = mu * np.exp(np.minimum(alpha * (p - p_lead), 700.0)) if alpha else mu
+    mu_p = mu * np.exp(np.minimum(alpha * (p - p_lead), 50.0)) if alpha else mu  # lock: capped
     tau = mu_p * U / h + 0.5 * h * dp  # shear on the ring surface in the liner direction
     F = float(np.trapezoid(tau, xi))
     q_exit = q1 - hdot * (xi[-1] - xi1)
