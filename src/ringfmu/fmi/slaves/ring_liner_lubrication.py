@@ -88,7 +88,8 @@ def _io():
                 input_(f"p_below{i}", 1e5, "Pa", f"Gas pressure below ring {i}", display_unit="bar",
                        min=1.0, max=1e9)]
         outs += [
-            output(f"h_min{i}", "m", f"Minimum film of ring {i} (base track)", display_unit="um"),
+            output(f"h_min{i}", "m", f"Minimum film of ring {i} (base track; 0 before the first "
+                   f"step that moves the piston)", display_unit="um"),
             output(f"W_h{i}", "N/m", f"Hydrodynamic load of ring {i}"),
             output(f"W_a{i}", "N/m", f"Asperity load of ring {i}"),
             output(f"F_fric{i}", "N/m", f"Friction on ring {i}, + toward the crankcase"),
@@ -137,8 +138,6 @@ class RingLinerLubrication(RingSlave):
 
     def check_parameters(self):
         problems = []
-        if self.T_liner_bottom > self.T_liner_top + 200.0:
-            problems.append(f"T_liner_bottom = {self.T_liner_bottom:g} K is far above T_liner_top")
         if not self.nu100 < self.nu40:
             problems.append(f"nu100 = {self.nu100:g} m2/s must be below nu40 = {self.nu40:g} m2/s")
         if not self.z_ring1 < self.z_ring2 < self.z_ring3:
