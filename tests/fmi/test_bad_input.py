@@ -213,3 +213,8 @@ def test_nan_load_is_refused(lubrication):
     lubrication.initialize()
     assert _error_status(lambda: lubrication.set(F_radial1=math.nan)) == 3
     assert any("F_radial1 = nan is not finite" in m for m in lubrication.errors())
+
+
+def test_a_face_profile_that_misses_the_film_is_refused(lubrication):
+    _initialization_fails(lubrication, "face_offset1 = 0.002 m puts the barrel minimum off the face",
+                          face_offset1=2e-3)  # face 1 is 2.3 mm wide

@@ -140,6 +140,12 @@ class RingLinerLubrication(RingSlave):
         problems = []
         if not self.nu100 < self.nu40:
             problems.append(f"nu100 = {self.nu100:g} m2/s must be below nu40 = {self.nu40:g} m2/s")
+        for i in (1, 2):
+            e, b = getattr(self, f"face_offset{i}"), getattr(self, f"face_width{i}")
+            if abs(e) >= 0.5 * b:
+                problems.append(f"face_offset{i} = {e:g} m puts the barrel minimum off the face: the "
+                                f"profile would not meet the film there; valid range |face_offset{i}| < "
+                                f"face_width{i} / 2 = {0.5 * b:g} m")
         if not self.z_ring1 < self.z_ring2 < self.z_ring3:
             problems.append(f"z_ring1 < z_ring2 < z_ring3 is required; got {self.z_ring1:g}, "
                             f"{self.z_ring2:g}, {self.z_ring3:g} m")
