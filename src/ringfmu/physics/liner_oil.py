@@ -176,21 +176,19 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
             mu = float(oil_props.viscosity(oil, liner.temperature(rings[i].z + x_new)))
             h_in = available / L
             contacts = []
-            for j, land in enumerate(rings[i].lands if moving < 0 else tuple(reversed(rings[i].lands))):
-                if t == 1 and i == 2:
-                    break  # the oil ring gap leaves the streak itself
-                load = loads[i] / len(rings[i].lands)
-                if t == 1:
-                    load = streak_loads[i] / len(rings[i].lands)
+            streak_gap = t == 1 and i == 2  # the oil ring gap lays the streak itself
+            lands = () if streak_gap else (rings[i].lands if moving < 0 else rings[i].lands[::-1])
+            for j, land in enumerate(lands):
+                load = (streak_loads[i] if t == 1 else loads[i]) / len(rings[i].lands)
                 c = _land_contact(land, load, U_down, mu, p_above[i], p_below[i], h_in, surfaces,
                                   streak_clearance[i] if t == 1 else 0.0, last_h0.get((t, i, j)),
                                   dt, oil.alpha0)
                 last_h0[(t, i, j)] = c.h0
                 contacts.append(c)
-                h_in = min(c.film.h_left if c.film else h_in, h_in)
-            h_left = liner.h_streak if (t == 1 and i == 2 and moving < 0) else h_in
-            h_left = min(h_left, available / L) if not (i == 2 and moving < 0) else h_left
-            if i == 2 and moving < 0 and t == 1:  # the streak comes from the crankcase too
+                h_in = min(c.film.h_left if c.film else h_in, h_in)  # never more than it has
+            h_left = h_in
+            if streak_gap and moving < 0:  # going up it lays the streak, from crankcase oil
+                h_left = liner.h_streak
                 extra = max(h_left * L - available, 0.0)
                 released["supplied"][t] += extra
                 available += extra

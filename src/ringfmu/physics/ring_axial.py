@@ -42,6 +42,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .stiff import GAMMA
+
 G = 9.80665
 LOWER, FREE, UPPER = -1, 0, 1
 
@@ -257,8 +259,6 @@ def advance(ring: RingSection, state: AxialState, H: float, loads: Loads, theta:
 
 def _sdirk2(x, v, h, accel, ring, lo, hi):
     """One SDIRK2 step of x' = v, v' = accel - c(x) v / m'; returns x, v, error norm."""
-    from .stiff import GAMMA
-
     m = ring.mass_per_length
 
     def f(xx, vv):

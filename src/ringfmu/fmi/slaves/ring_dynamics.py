@@ -240,10 +240,11 @@ class RingDynamics(RingSlave):
             # groove reaction: + from the lower flank, - from the upper one, 0 when free
             reaction = ra.axial_force(sec, loads) if st.seat != ra.FREE else 0.0
             theta, limited = ra.twist(sec, loads, abs(reaction))
+            radial = ra.radial_load(sec, loads)
             values = {"lift": ra.seat_position(sec, st, theta), "velocity": st.v, "seat": st.seat, "twist": theta,
                       "twist_limited": limited, "reaction": reaction,
-                      "p_flank": abs(reaction) / sec.width, "F_radial": ra.radial_load(sec, loads)}
-            gas = ra.radial_load(sec, loads) - sec.tension_load
+                      "p_flank": abs(reaction) / sec.width, "F_radial": radial}
+            gas = radial - sec.tension_load
             loads_map, table = self.maps[i - 1]
             values["collapsed"] = bool(gas < loads_map[0])
             row = [float(np.interp(gas, loads_map, table[:, j])) for j in range(4)]
