@@ -1,4 +1,4 @@
-"""The `ringfmu` command line: build, validate, simulate."""
+"""The `ringfmu` command line: build, validate, simulate, train-flowfield."""
 from __future__ import annotations
 
 import argparse
@@ -46,6 +46,17 @@ def _simulate(args):
     return 0
 
 
+def _train_flowfield(args):
+    from . import flowfield_training as tr
+
+    info = tr.train(n_train=args.n_train, n_test=args.n_test, epochs=args.epochs,
+                    seed=args.seed, workers=args.workers, out=args.out)
+    m = info["metrics"]
+    print(f"held-out MSE {m['mse']:.4g}, SSIM mean {m['ssim_mean']:.4f} (worst {m['ssim_min']:.4f}); "
+          f"wrote {Path(args.out) / tr.WEIGHTS}")
+    return 0
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="ringfmu", description=__doc__)
     parser.add_argument("--dest", default="fmus", help="folder of the built FMUs (default: fmus)")
@@ -60,6 +71,16 @@ def main(argv=None) -> int:
     p.add_argument("--out", default=None, help="results folder (default: results/<scenario>)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_simulate)
+    p = sub.add_parser("train-flowfield", help="regenerate the land-CFD data and the flow-field "
+                       "predictor's weights (seeded)")
+    p.add_argument("--out", default=str(Path(__file__).resolve().parents[2] / "models"),
+                   help="folder of the weights and model card (default: models/)")
+    p.add_argument("--n-train", type=int, default=320)
+    p.add_argument("--n-test", type=int, default=40)
+    p.add_argument("--epochs", type=int, default=300)
+    p.add_argument("--seed", type=int, default=2025)
+    p.add_argument("--workers", type=int, default=2, help="processes solving the CFD cases")
+    p.set_defaults(func=_train_flowfield)
     args = parser.parse_args(argv)
     from fmpy.fmi1 import FMICallException
 

@@ -4,7 +4,8 @@ Each FMU holds
 * ``modelDescription.xml`` derived from the unit's declared interface;
 * ``binaries/linux64/<id>.so`` compiled here from ``native/ringfmu_fmi2.c`` (it finds
   the host's Python, or opens the build environment's libpython in a plain C host);
-* ``resources/``: the entry module, pythonfmu's Python sources, and ringfmu's
+* ``resources/``: the entry module, the unit's trained weights from ``models/`` (if
+  any), pythonfmu's Python sources, and ringfmu's
   ``physics`` and ``fmi`` layers copied under a private package name per unit and
   build (``ringfmu_<unit>_<hash>``), so the unit runs where ringfmu is not installed
   and FMUs of different units or builds never share modules in one process.
@@ -29,6 +30,7 @@ from .model_description import model_description
 
 PACKAGE = Path(__file__).resolve().parents[1]  # src/ringfmu
 NATIVE = Path(__file__).with_name("native") / "ringfmu_fmi2.c"
+MODELS = PACKAGE.parents[1] / "models"  # trained weights a unit may ship (resource_files)
 FMI_HEADERS = Path(fmpy.__file__).with_name("c-code")
 _GUID_NAMESPACE = uuid.UUID("6f1c2a40-1b9e-4a51-9d55-2f7c3e5b8a10")
 
@@ -59,6 +61,9 @@ def build_id() -> str:
     for f in _code_files() + [NATIVE]:
         h.update(str(f.relative_to(PACKAGE)).encode())
         h.update(f.read_bytes())
+    for name in sorted({n for cls in UNITS.values() for n in getattr(cls, "resource_files", ())}):
+        h.update(name.encode())
+        h.update((MODELS / name).read_bytes())
     h.update(repr(sorted(_python_config().items())).encode())
     h.update(pythonfmu.__version__.encode())
     return h.hexdigest()[:12]
@@ -113,6 +118,8 @@ def build_unit(name: str, dest: Path, binary: Path, bid: str) -> Path:
         z.writestr(f"resources/{entry}.py", _entry_module(name, module, package, guid))
         for f in _code_files():
             z.write(f, f"resources/{package}/{f.relative_to(PACKAGE)}")
+        for res in getattr(cls, "resource_files", ()):
+            z.write(MODELS / res, f"resources/{res}")
         for f in sorted(Path(pythonfmu.__file__).parent.glob("*.py")):
             z.write(f, f"resources/pythonfmu/{f.name}")
     return path

@@ -103,3 +103,22 @@ def sae_10w40() -> Oil:
     T1 = 373.15
     mu1 = 14.0e-6 * density(oil, T1)
     return Oil(mu0=mu0, T0=T0, rho0=rho0, alpha0=1e-8, beta0=beta0_for(mu0, T0, mu1, T1))
+
+
+def from_viscosity_grades(nu40: float, nu100: float, rho40: float, alpha0: float) -> Oil:
+    """Oil through its kinematic viscosities at 40 and 100 degC (as data sheets give them).
+
+    Parameters
+    ----------
+    nu40, nu100 : float
+        Kinematic viscosities at 40 and 100 degC [m^2/s].
+    rho40 : float
+        Density at 40 degC [kg/m^3].
+    alpha0 : float
+        Pressure-viscosity coefficient [1/Pa].
+    """
+    T0, T1 = 313.15, 373.15
+    base = Oil(mu0=nu40 * rho40, T0=T0, rho0=rho40, alpha0=alpha0, beta0=0.0)
+    mu1 = nu100 * float(density(base, T1))
+    return Oil(mu0=base.mu0, T0=T0, rho0=rho40, alpha0=alpha0,
+               beta0=beta0_for(base.mu0, T0, mu1, T1))

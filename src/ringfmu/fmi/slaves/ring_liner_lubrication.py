@@ -17,10 +17,11 @@ import math
 
 import numpy as np
 
-from ...physics import liner_oil, oil as oil_props, ring_film, ring_liner
+from ...physics import liner_oil, ring_film, ring_liner
 from ..interface import FmiError, input_, output, parameter
 from ..slave import RingSlave
 from .crank_kinematics import BORE
+from .oil_params import OIL, make_oil, oil_problems
 
 N_LINER_OUT = 8
 # per ring: face centre below the top-ring upper flank, face width, surface radius, offset
@@ -55,12 +56,7 @@ def _params():
         parameter("E_composite", ring_liner.Surfaces().E_c, "Pa", "Composite elastic modulus E'",
                   min=1e8, max=1e13),
         parameter("zeta", 0.17, None, "Asperity friction coefficient (seed 003)", min=0.0, max=1.0),
-        parameter("nu40", 91.057e-6, None, "Oil kinematic viscosity at 40 degC [m2/s]",
-                  min=1e-7, max=1e-2),
-        parameter("nu100", 14.0e-6, None, "Oil kinematic viscosity at 100 degC [m2/s]",
-                  min=1e-7, max=1e-2),
-        parameter("rho40", 866.0, "kg/m3", "Oil density at 40 degC", min=500.0, max=1500.0),
-        parameter("alpha0", 1e-8, None, "Pressure-viscosity coefficient [1/Pa]", min=0.0, max=1e-6),
+        *OIL,
         parameter("T_liner_top", 453.15, "K", "Liner temperature at the top-ring TDC",
                   display_unit="degC", min=250.0, max=800.0),
         parameter("T_liner_bottom", 393.15, "K", "Liner temperature at the oil ring's BDC",
@@ -137,9 +133,7 @@ class RingLinerLubrication(RingSlave):
     shared_state = ("liner", "rings", "surfaces", "oil")
 
     def check_parameters(self):
-        problems = []
-        if not self.nu100 < self.nu40:
-            problems.append(f"nu100 = {self.nu100:g} m2/s must be below nu40 = {self.nu40:g} m2/s")
+        problems = oil_problems(self)
         for i in (1, 2):
             e, b = getattr(self, f"face_offset{i}"), getattr(self, f"face_width{i}")
             if abs(e) >= 0.5 * b:
@@ -152,12 +146,7 @@ class RingLinerLubrication(RingSlave):
         return problems
 
     def setup(self):
-        T0, T1 = 313.15, 373.15
-        base = oil_props.Oil(mu0=self.nu40 * self.rho40, T0=T0, rho0=self.rho40,
-                             alpha0=self.alpha0, beta0=0.0)
-        mu1 = self.nu100 * float(oil_props.density(base, T1))
-        self.oil = oil_props.Oil(mu0=base.mu0, T0=T0, rho0=self.rho40, alpha0=self.alpha0,
-                                 beta0=oil_props.beta0_for(base.mu0, T0, mu1, T1))
+        self.oil = make_oil(self)
         faces = [ring_film.FaceProfile(getattr(self, f"face_width{i}"),
                                        0.5 / getattr(self, f"face_radius{i}"),
                                        getattr(self, f"face_offset{i}")) for i in (1, 2)]

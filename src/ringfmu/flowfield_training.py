@@ -1,0 +1,181 @@
+"""`ringfmu train-flowfield`: training data from the land CFD, then the predictor's weights.
+
+Reproducible: the design-space samples, the weight initialisation and the batch order
+are drawn from fixed seeds; the data are solved in worker processes (each case is
+independent), the training runs with deterministic torch kernels.
+"""
+from __future__ import annotations
+
+import json
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import torch
+from tqdm import tqdm
+
+from .physics import land_cfd
+from .physics.flow_predictor import FlowFieldNet, normalise, ssim
+from .physics.land_gas import CrossSection
+
+MODELS = Path(__file__).resolve().parents[2] / "models"
+WEIGHTS = "flowfield.pt"
+# design space: land height, clearance, chamfers, gap width [m], split, groove share [-],
+# p_in, p_out [Pa].  Bounds span the lands of car and truck engines (seed 000 Fig. 11
+# parametrises the same cross-section; seed 004 Table 1 and the GasNetwork defaults
+# lie inside).
+LO = np.array([3e-3, 0.15e-3, 0.0, 0.0, 0.2e-3, 0.0, -0.2, 1.02e5, 1.0e5])
+HI = np.array([8e-3, 0.60e-3, 0.8e-3, 0.8e-3, 0.8e-3, 1.0, 0.4, 240e5, 30e5])
+MAX_PRESSURE_RATIO = 8.0
+REFERENCE = dict(split=0.5, groove_share=0.1, p_in=12e5, p_out=6e5)  # base profiles
+
+
+def sample(n: int, seed: int) -> np.ndarray:
+    """n parameter vectors: uniform geometry, log-uniform p_out and p_in / p_out."""
+    rng = np.random.default_rng(seed)
+    u = rng.random((n, len(LO)))
+    p = LO + u * (HI - LO)
+    p_out = np.exp(np.log(LO[8]) + u[:, 8] * (np.log(HI[8]) - np.log(LO[8])))
+    ratio = np.exp(np.log(1.02) + u[:, 7] * np.log(MAX_PRESSURE_RATIO / 1.02))
+    p[:, 8], p[:, 7] = p_out, p_out * ratio
+    return p
+
+
+def case_of(params) -> land_cfd.WindowCase:
+    L, c, ct, cb, w, s, g, p_in, p_out = (float(v) for v in params)
+    return land_cfd.WindowCase(CrossSection(L, c, ct, cb), w, s, g, p_in, p_out)
+
+
+def _solve(params):
+    flow = land_cfd.solve_window(case_of(params))
+    return np.stack([flow.qx, flow.qy]).astype(np.float32), flow.converged
+
+
+def solve_all(params: np.ndarray, workers: int, label: str):
+    """Solve every case; returns fields (n, 2, NY, NX) and the converged flags."""
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        out = list(tqdm(pool.map(_solve, params, chunksize=4), total=len(params), desc=label))
+    return np.stack([f for f, _ in out]), np.array([c for _, c in out])
+
+
+def base_geometries(k: int, seed: int) -> np.ndarray:
+    """k base geometries at the reference pressures (seed 000: 'a small number')."""
+    p = sample(k, seed)
+    p[:, 5], p[:, 6] = REFERENCE["split"], REFERENCE["groove_share"]
+    p[:, 7], p[:, 8] = REFERENCE["p_in"], REFERENCE["p_out"]
+    return p
+
+
+def train(n_train=320, n_test=40, n_base=6, epochs=300, seed=2025, workers=2, out=MODELS):
+    """Generate the data, train, evaluate on the held-out cases; write weights and card."""
+    torch.manual_seed(seed)
+    torch.use_deterministic_algorithms(True)
+    t0 = time.perf_counter()
+    base_p = base_geometries(n_base, seed + 1)
+    base_f, _ = solve_all(base_p, workers, "base profiles")
+    train_p, test_p = sample(n_train, seed + 2), sample(n_test, seed + 3)
+    train_f, train_ok = solve_all(train_p, workers, "training cases")
+    test_f, test_ok = solve_all(test_p, workers, "held-out cases")
+    t_data = time.perf_counter() - t0
+
+    def tensors(p):
+        idx = [_nearest(base_p, q) for q in p]
+        return (torch.as_tensor(base_f[idx]), torch.as_tensor(normalise(p, LO, HI), dtype=torch.float32))
+
+    xb, xp = tensors(train_p)
+    y = torch.as_tensor(train_f)
+    data_range = float(y.max() - y.min())
+    net = FlowFieldNet()
+    opt = torch.optim.Adam(net.parameters(), lr=2e-3)
+    sched = torch.optim.lr_scheduler.CosineAnnealingLR(opt, epochs)
+    gen = torch.Generator().manual_seed(seed)
+    t1 = time.perf_counter()
+    for _ in tqdm(range(epochs), desc="training"):
+        for batch in torch.randperm(len(y), generator=gen).split(32):
+            pred = net(xb[batch], xp[batch])
+            loss = loss_fn(pred, y[batch], data_range)
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+        sched.step()
+    t_train = time.perf_counter() - t1
+    metrics = evaluate(net, tensors(test_p), torch.as_tensor(test_f), data_range)
+    metrics.update(train=evaluate(net, (xb, xp), y, data_range)["mse"])
+    info = dict(n_train=n_train, n_test=n_test, n_base=n_base, epochs=epochs, seed=seed,
+                unconverged_train=int((~train_ok).sum()), unconverged_test=int((~test_ok).sum()),
+                data_seconds=round(t_data, 1), train_seconds=round(t_train, 1),
+                grid=[land_cfd.NY, land_cfd.NX], half_width_land_heights=land_cfd.HALF_WIDTH,
+                metrics=metrics)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    torch.save(dict(state_dict=net.state_dict(), lo=LO, hi=HI, base_params=base_p,
+                    base_fields=base_f, test_params=test_p, metrics=metrics, info=info),
+               out / WEIGHTS)
+    (out / "flowfield.json").write_text(json.dumps(info, indent=2) + "\n")
+    (out / "flowfield.md").write_text(card(info))
+    return info
+
+
+def loss_fn(pred, target, data_range):
+    """Seed 000 Eq. 7: mean squared error plus (1 - SSIM) / 2."""
+    mse = ((pred - target) ** 2).flatten(1).mean(1)
+    return (mse + 0.5 * (1.0 - ssim(pred, target, data_range))).mean()
+
+
+def evaluate(net, inputs, target, data_range) -> dict:
+    """Normalised MSE (over the target's variance), MSE and SSIM, mean and worst."""
+    net.eval()
+    with torch.no_grad():
+        pred = net(*inputs)
+    net.train()
+    mse = ((pred - target) ** 2).flatten(1).mean(1)
+    nmse = mse / target.flatten(1).var(1)
+    s = ssim(pred, target, data_range)
+    return dict(mse=float(mse.mean()), nmse_mean=float(nmse.mean()), nmse_max=float(nmse.max()),
+                ssim_mean=float(s.mean()), ssim_min=float(s.min()))
+
+
+def _nearest(base_p, q):
+    g = normalise(q, LO, HI)[:5]
+    gb = normalise(base_p, LO, HI)[:, :5]
+    return int(np.argmin(((gb - g) ** 2).sum(axis=1)))
+
+
+def card(info: dict) -> str:
+    """The model card of the trained weights (Markdown)."""
+    m = info["metrics"]
+    names = ("land height", "clearance", "chamfer top", "chamfer bottom", "gap width", "split",
+             "groove share", "p_in", "p_out")
+    rows = "\n".join(f"| {n} | {lo:g} | {hi:g} |" for n, lo, hi in zip(names, LO, HI))
+    return f"""# Flow-field predictor (seed 000 Fig. 10)
+
+Weights: `{WEIGHTS}` (torch state dict with design space, base profiles, held-out parameters).
+Regenerate: `ringfmu train-flowfield` (seed {info['seed']}).
+
+## Data
+- Solver: `ringfmu.physics.land_cfd` (depth-averaged incompressible Navier-Stokes with
+  Hele-Shaw wall friction, MAC projection, upwind advection, Prandtl free-jet eddy
+  viscosity) on a window of +-{info['half_width_land_heights']:g} land heights around
+  the upper ring gap, grid {info['grid'][0]} x {info['grid'][1]} (axial x circumferential);
+  gas at {land_cfd.T_GAS:g} K, jet from the orifice flow of p_in -> p_out through the
+  gap (Cd {land_cfd.CD_GAP}, passage depth {land_cfd.GAP_DEPTH * 1e3:g} mm).
+- Cases: {info['n_train']} training, {info['n_test']} held out, {info['n_base']} base
+  profiles; not steady after 20000 steps (time-averaged): {info['unconverged_train']}
+  training, {info['unconverged_test']} held out.
+- Design space (uniform; pressures log-uniform with p_in / p_out in [1.02, {MAX_PRESSURE_RATIO:g}]):
+
+| parameter | low | high |
+|---|---|---|
+{rows}
+
+## Training
+Adam (lr 2e-3, cosine schedule), {info['epochs']} epochs, batch 32, loss MSE + (1 - SSIM)/2
+(seed 000 Eq. 7-8). Data generation {info['data_seconds']:g} s, training
+{info['train_seconds']:g} s on 2 CPU cores.
+
+## Held-out accuracy (fields normalised by Q_in / L)
+- MSE {m['mse']:.4g} (training {m['train']:.4g})
+- MSE / variance of the field: mean {m['nmse_mean']:.3g}, worst {m['nmse_max']:.3g}
+- SSIM: mean {m['ssim_mean']:.4f}, worst {m['ssim_min']:.4f}
+"""

@@ -1,0 +1,182 @@
+"""OilTransport unit: oil on the second land, moved by gas shear and inertia.
+
+Physics: :mod:`ringfmu.physics.land_oil` (film mass balance of seed 000 Eq. 16-17 with
+the Couette-Poiseuille and inertia fluxes of Eq. 10-15), :mod:`ringfmu.physics.hybrid_flow`
+(pressure-driven gas flow of Eq. 6 away from the gaps, the trained flow-field predictor
+of Fig. 10 around the top ring gap), weights from the FMU's resources
+(``flowfield.pt``, made by ``ringfmu train-flowfield``).
+
+Defaults: the second land of the GasNetwork unit (6 mm high, 0.30 mm clearance, 0.3 mm
+chamfers), the top ring's hot end gap 0.45 mm, SAE 10W40.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ...physics import hybrid_flow, land_oil
+from ...physics.land_gas import CrossSection
+from ..interface import FmiError, input_, output, parameter
+from ..slave import RingSlave
+from .crank_kinematics import BORE
+from .oil_params import OIL, make_oil, oil_problems
+
+N_SECTORS = 24
+WEIGHTS = "flowfield.pt"
+_REPO_MODELS = Path(__file__).resolve().parents[4] / "models"
+_FLOW = dict(display_unit="g/h", min=-10.0, max=10.0)
+
+
+def _interface():
+    params = (
+        BORE,
+        parameter("h_land2", 6.0e-3, "m", "Axial height of the second land", display_unit="mm",
+                  min=1e-3, max=0.05),
+        parameter("c_land2", 0.30e-3, "m", "Radial piston-to-liner clearance of the second land",
+                  display_unit="mm", min=2e-5, max=5e-3),
+        parameter("chamfer_top", 0.3e-3, "m", "45-degree chamfer at the top ring groove's lower edge",
+                  display_unit="mm", min=0.0, max=3e-3),
+        parameter("chamfer_bottom", 0.3e-3, "m", "45-degree chamfer at the second ring groove's "
+                  "upper edge", display_unit="mm", min=0.0, max=3e-3),
+        parameter("gap_width1", 0.45e-3, "m", "Hot end gap of the top ring (width of the gap jet)",
+                  display_unit="mm", min=1e-5, max=0.01),
+        parameter("clearance2", 0.30e-3, "m", "Axial clearance of the second ring in its groove",
+                  display_unit="mm", min=1e-6, max=2e-3),
+        *OIL,
+        parameter("h_initial", 0.0, "m", "Initial oil film on the land", display_unit="um",
+                  min=0.0, max=1e-4),
+        parameter("nx", 600, None, "Cells around the land", min=24, max=20000),
+        parameter("ny", 12, None, "Cells along the land", min=2, max=200),
+        parameter("use_predictor", True, None, "Use the trained flow field around the top "
+                  "ring gap (else the pressure-driven model everywhere)"),
+    )
+    flow = dict(min=-1.0, max=1.0)
+    ins = (
+        input_("mdot_gap1", 0.0, "kg/s", "Gas through the top ring gap, + toward the crankcase",
+               **flow),
+        input_("mdot_gap2", 0.0, "kg/s", "Gas through the second ring gap, + toward the crankcase",
+               **flow),
+        input_("mdot_lower1", 0.0, "kg/s", "Gas from groove 1 under the top ring onto the land",
+               **flow),
+        input_("mdot_upper2", 0.0, "kg/s", "Gas from the land over the second ring into groove 2",
+               **flow),
+        input_("p_crown", 1e5, "Pa", "Gas pressure above the top ring", display_unit="bar",
+               min=1.0, max=1e9),
+        input_("p_land2", 1e5, "Pa", "Gas pressure on the second land", display_unit="bar",
+               min=1.0, max=1e9),
+        input_("T_gas_land2", 450.0, "K", "Gas temperature on the second land", min=200.0,
+               max=2000.0),
+        input_("a_p", 0.0, "m/s2", "Piston acceleration, + toward the crankcase", min=-1e6, max=1e6),
+        input_("mdot_supply", 0.0, "kg/s", "Oil onto the land (top ring down-scraping)",
+               display_unit="g/h", min=0.0, max=1.0),
+        input_("phi_supply", 0.0, "deg", "Circumferential position of the supply (oil ring gap)",
+               min=-360.0, max=720.0),
+        input_("phi_gap1", 180.0, "deg", "Circumferential position of the top ring gap",
+               min=-360.0, max=720.0),
+        input_("phi_gap2", 0.0, "deg", "Circumferential position of the second ring gap",
+               min=-360.0, max=720.0),
+        input_("lift2", 0.0, "m", "Axial lift of the second ring from its lower flank",
+               display_unit="mm", min=0.0, max=2e-3),
+        input_("T_oil", 473.15, "K", "Oil (piston land) temperature", display_unit="degC",
+               min=250.0, max=700.0),
+    )
+    outs = (
+        output("m_oil_land2", "kg", "Oil on the second land", display_unit="g"),
+        output("mdot_release", "kg/s", "Oil released to the lower region (gap + groove)", **_FLOW),
+        output("mdot_release_gap2", "kg/s", "Oil released through the second ring gap", **_FLOW),
+        output("mdot_release_groove2", "kg/s", "Oil released into groove 2", **_FLOW),
+        output("mdot_loc_gap1", "kg/s", "LOC: oil carried up through the top ring gap", **_FLOW),
+        output("m_loc", "kg", "Oil carried up through the top ring gap since t = 0", display_unit="g"),
+        output("m_released", "kg", "Oil released to the lower region since t = 0", display_unit="g"),
+        output("m_supplied", "kg", "Oil supplied to the land since t = 0", display_unit="g"),
+        output("m_balance", "kg", "Land + LOC + released - supplied - initial (zero)",
+               display_unit="g"),
+        output("residence_time", "s", "Oil on the land over the mean supply rate (seed 000 §4.3)"),
+        output("h_max", "m", "Thickest film on the land", display_unit="um"),
+        output("h_mean", "m", "Mean film on the land", display_unit="um"),
+        output("predictor_active", None, "The trained flow field was used this step", type_=bool),
+        *(output(f"h_{half}{k}", "m", f"Mean film, {half} half of the land, sector {k} "
+                 f"({(k - 1) * 360 // N_SECTORS}-{k * 360 // N_SECTORS} deg)", display_unit="um")
+          for half in ("upper", "lower") for k in range(1, N_SECTORS + 1)),
+    )
+    return params + ins + outs
+
+
+class OilTransport(RingSlave):
+    """Oil film on the second land: supply, gas- and inertia-driven transport, release, LOC."""
+
+    description = ("Oil transport on the second land (seed 000 Eq. 10-17) with the hybrid gas "
+                   "flow model: pressure-driven (Eq. 6) and a trained flow field near the top "
+                   "ring gap (Fig. 10)")
+    default_experiment_times = (0.0, 0.06, 1.0 / 12000.0)
+    interface = _interface()
+    shared_state = ("land", "weights", "predictor", "oil")
+    resource_files = (WEIGHTS,)
+
+    def check_parameters(self):
+        problems = oil_problems(self)
+        if self.chamfer_top + self.chamfer_bottom >= self.h_land2:
+            problems.append(f"chamfer_top + chamfer_bottom = {self.chamfer_top + self.chamfer_bottom:g}"
+                            f" m must be below h_land2 = {self.h_land2:g} m")
+        if self.use_predictor and not self._weights_path().is_file():
+            problems.append(f"use_predictor = true but the weights {self._weights_path()} are "
+                            f"missing (run `ringfmu train-flowfield`)")
+        return problems
+
+    def _weights_path(self) -> Path:
+        """The FMU's resources; outside an FMU (in-process use) the repository's models/."""
+        if self.resources and (Path(self.resources) / WEIGHTS).is_file():
+            return Path(self.resources) / WEIGHTS
+        return _REPO_MODELS / WEIGHTS
+
+    def setup(self):
+        section = CrossSection(self.h_land2, self.c_land2, self.chamfer_top, self.chamfer_bottom)
+        self.land = land_oil.Land(math.pi * self.bore, section, int(self.nx), int(self.ny))
+        self.weights = land_oil.row_weights(self.land)
+        self.predictor = None
+        if self.use_predictor:
+            from ...physics.flow_predictor import FlowPredictor  # torch: only when used
+            self.predictor = FlowPredictor(self._weights_path())
+        self.oil = make_oil(self)
+        self.film = land_oil.initial_state(self.land, self.h_initial)
+        self._used = False
+
+    def step(self, t, h):
+        x = lambda phi: phi / 360.0 * self.land.circumference
+        flows = hybrid_flow.LandFlows(self.mdot_gap1, self.mdot_gap2, self.mdot_lower1,
+                                      self.mdot_upper2, self.p_crown, self.p_land2, self.T_gas_land2)
+        if self.lift2 > self.clearance2 * (1.0 + 1e-9):
+            raise FmiError(f"lift2 = {self.lift2:g} m exceeds clearance2 = {self.clearance2:g} m; "
+                           f"valid range [0, {self.clearance2:g}] m")
+        drive, used = hybrid_flow.drive_for(
+            self.land, self.weights, self.predictor, flows, self.oil, self.T_oil, self.a_p,
+            self.mdot_supply, x(self.phi_supply), x(self.phi_gap1), x(self.phi_gap2),
+            self.gap_width1, 1.0 - self.lift2 / self.clearance2)
+        try:
+            self.film = land_oil.step(self.land, self.film, drive, h)
+        except ValueError as err:
+            raise FmiError(f"oil transport at t = {t + h:g} s: {err}") from err
+        self._used = used
+
+    def compute_outputs(self):
+        rho = self.oil.rho0
+        rates = self.film.extra.get("rates", np.zeros(4)) * rho
+        self.mdot_loc_gap1, self.mdot_release_gap2, self.mdot_release_groove2 = (
+            float(rates[1]), float(rates[2]), float(rates[3]))
+        self.mdot_release = float(rates[2] + rates[3])
+        f = self.film
+        self.m_oil_land2 = land_oil.volume(self.land, f) * rho
+        self.m_loc, self.m_supplied = f.loc * rho, f.supplied * rho
+        self.m_released = (f.released_gap + f.released_groove) * rho
+        self.m_balance = land_oil.balance(self.land, f) * rho
+        mean_supply = self.m_supplied / f.time if f.time > 0 else 0.0
+        self.residence_time = self.m_oil_land2 / mean_supply if mean_supply > 0 else 0.0
+        self.h_max, self.h_mean = float(f.h.max()), float(f.h.mean())
+        self.predictor_active = bool(self._used)
+        edges = np.linspace(0, self.land.nx, N_SECTORS + 1).round().astype(int)
+        half = self.land.ny // 2
+        for name, rows in (("upper", f.h[:half]), ("lower", f.h[half:])):
+            for k in range(N_SECTORS):
+                setattr(self, f"h_{name}{k + 1}", float(rows[:, edges[k]:edges[k + 1]].mean()))

@@ -1,0 +1,104 @@
+"""Data-driven gas flow field around a ring gap (seed 000 §3.3, Fig. 10, Eq. 7-8).
+
+Architecture of seed 000 Fig. 10: an encoder turns a *base profile* flow field into a
+latent representation; a fully connected network maps the geometry and pressure
+parameters to a tensor of the latent's shape that multiplies it element-wise; a decoder
+turns the product into the flow field.  The base profile is the solved flow of one of a
+few base geometries at one reference pressure pair, chosen by similarity (Euclidean
+distance of the normalised geometry parameters).
+
+Fields are the depth-integrated gas flow per unit width (qx, qy) of
+:mod:`~.land_cfd`, normalised by Q_in / L, on its NY x NX window grid.  Training (MSE +
+SSIM loss, Eq. 7-8) lives in :mod:`ringfmu.flowfield_training`; this module only loads
+weights and predicts.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import torch
+from torch import nn
+
+from .land_cfd import NX, NY
+
+N_PARAMS = 9
+N_GEOMETRY = 5  # the first five parameters describe the cross-section and the gap
+LATENT = (32, NY // 4, NX // 4)
+
+
+class FlowFieldNet(nn.Module):
+    """Encoder of the base field x FC(parameters) -> decoder (seed 000 Fig. 10)."""
+
+    def __init__(self):
+        super().__init__()
+        c = LATENT[0]
+        self.encoder = nn.Sequential(
+            nn.Conv2d(2, 16, 3, padding=1), nn.ReLU(),
+            nn.Conv2d(16, 24, 3, stride=2, padding=1), nn.ReLU(),
+            nn.Conv2d(24, c, 3, stride=2, padding=1), nn.ReLU())
+        self.fc = nn.Sequential(
+            nn.Linear(N_PARAMS, 64), nn.ReLU(), nn.Linear(64, 128), nn.ReLU(),
+            nn.Linear(128, int(np.prod(LATENT))))
+        self.decoder = nn.Sequential(
+            nn.ConvTranspose2d(c, 24, 4, stride=2, padding=1), nn.ReLU(),
+            nn.ConvTranspose2d(24, 16, 4, stride=2, padding=1), nn.ReLU(),
+            nn.Conv2d(16, 2, 3, padding=1))
+
+    def forward(self, base, params):
+        z = self.encoder(base)
+        return self.decoder(z * self.fc(params).view(-1, *LATENT))
+
+
+def ssim(x, y, data_range):
+    """Structural similarity of seed 000 Eq. 8 per sample, over all pixels and channels.
+
+    c1 = (0.01 R)^2 and c2 = (0.03 R)^2 with the data range R (Wang et al. 2004).
+    """
+    c1, c2 = (0.01 * data_range) ** 2, (0.03 * data_range) ** 2
+    xf, yf = x.flatten(1), y.flatten(1)
+    mx, my = xf.mean(1), yf.mean(1)
+    vx, vy = xf.var(1, unbiased=False), yf.var(1, unbiased=False)
+    cov = ((xf - mx[:, None]) * (yf - my[:, None])).mean(1)
+    return ((2 * mx * my + c1) * (2 * cov + c2)) / ((mx ** 2 + my ** 2 + c1) * (vx + vy + c2))
+
+
+def normalise(params, lo, hi):
+    """Parameters to [0, 1] over the design space; pressures (last two) in log scale."""
+    p = np.array(params, dtype=float, copy=True)
+    lo, hi = np.array(lo, dtype=float), np.array(hi, dtype=float)
+    p[..., -2:], lo[-2:], hi[-2:] = np.log(p[..., -2:]), np.log(lo[-2:]), np.log(hi[-2:])
+    return (p - lo) / (hi - lo)
+
+
+class FlowPredictor:
+    """Trained predictor: weights, design space and base profiles from one file."""
+
+    def __init__(self, path: str | Path):
+        data = torch.load(Path(path), map_location="cpu", weights_only=False)
+        self.net = FlowFieldNet()
+        self.net.load_state_dict(data["state_dict"])
+        self.net.eval()
+        self.lo, self.hi = np.asarray(data["lo"]), np.asarray(data["hi"])
+        self.base_params = np.asarray(data["base_params"])
+        self.base_fields = torch.as_tensor(np.asarray(data["base_fields"]), dtype=torch.float32)
+        self.metrics = data.get("metrics", {})
+
+    def in_design_space(self, params) -> bool:
+        """True when every parameter lies inside the ranges the net was trained on."""
+        p = np.asarray(params, dtype=float)
+        return bool(np.all(p >= self.lo) and np.all(p <= self.hi))
+
+    def base_index(self, params) -> int:
+        """The base profile whose geometry is nearest (normalised Euclidean distance)."""
+        g = normalise(params, self.lo, self.hi)[:N_GEOMETRY]
+        gb = normalise(self.base_params, self.lo, self.hi)[:, :N_GEOMETRY]
+        return int(np.argmin(((gb - g) ** 2).sum(axis=1)))
+
+    def predict(self, params) -> tuple[np.ndarray, np.ndarray]:
+        """Normalised (qx, qy) fields, each (NY, NX), for one parameter vector."""
+        x = torch.as_tensor(normalise(params, self.lo, self.hi)[None], dtype=torch.float32)
+        base = self.base_fields[self.base_index(params)][None]
+        with torch.no_grad():
+            out = self.net(base, x)[0].numpy().astype(float)
+        return out[0], out[1]

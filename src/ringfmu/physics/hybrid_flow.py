@@ -1,0 +1,112 @@
+"""Hybrid gas flow on a land (seed 000 §3.3): pressure-driven away from the gaps, the
+data-driven field of :mod:`~.flow_predictor` in the window around the upper ring gap.
+
+The predictor is used while gas flows down through the upper gap, the lower gap lies
+outside the window, and every parameter is inside the design space it was trained on;
+otherwise the pressure-driven field holds everywhere (reverse flow into the gap is a
+converging sink flow without separation, which the pressure-driven model represents).
+The window's split and groove share are read from the pressure-driven solution at the
+window's edges, so the two models meet there.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import RegularGridInterpolator
+
+from . import oil as oil_props
+from .gas import R_AIR
+from .land_cfd import HALF_WIDTH, NX, NY, gas_viscosity
+from .land_oil import Drive, GasField, Land, far_field
+
+
+def window_params(land: Land, field: GasField, i_in: int, Q_in: float, gap_width: float,
+                  p_in: float, p_out: float):
+    """Predictor parameters of the window around column i_in, or None if it does not apply."""
+    if not Q_in > 0.0:
+        return None
+    half = int(round(HALF_WIDTH * land.section.height / land.dx))
+    Q_right = field.qx[:, (i_in + half + 1) % land.nx].sum() * land.dy
+    Q_left = -field.qx[:, (i_in - half) % land.nx].sum() * land.dy
+    side = Q_right + Q_left
+    if side <= 0.0:
+        return None
+    s = land.section
+    return np.array([s.height, s.clearance, s.chamfer_top, s.chamfer_bottom, gap_width,
+                     Q_right / side, 1.0 - side / Q_in, p_in, p_out])
+
+
+def hybrid_field(land: Land, weights, predictor, i_in, i_out, Q_in, Q_out, Q_top, Q_bottom,
+                 gap_width, p_in, p_out):
+    """Gas face flows of the land and whether the predictor was used.
+
+    Arguments as :func:`~.land_oil.far_field`, plus the upper gap's width [m] and the
+    pressures above and below the upper ring [Pa]; predictor may be None.
+    """
+    field = far_field(land, weights, i_in, i_out, Q_in, Q_out, Q_top, Q_bottom)
+    if predictor is None:
+        return field, False
+    L, dx, dy = land.section.height, land.dx, land.dy
+    Wh = HALF_WIDTH * L
+    rel_out = ((i_out - i_in + land.nx // 2) % land.nx - land.nx // 2) * dx
+    params = window_params(land, field, i_in, Q_in, gap_width, p_in, p_out)
+    if params is None or abs(rel_out) < Wh + dx or not predictor.in_design_space(params):
+        return field, False
+    qx_n, qy_n = predictor.predict(params)
+    scale = Q_in / L
+    xw = -Wh + (np.arange(NX) + 0.5) * 2.0 * Wh / NX
+    yw = (np.arange(NY) + 0.5) * L / NY
+    x_centre = (i_in + 0.5) * dx
+    half = int(Wh / dx) - 1
+    cols = np.arange(i_in - half + 1, i_in + half + 1)  # x faces strictly inside
+    idx = cols % land.nx
+    # qx at the x faces (rows' centres)
+    fx = RegularGridInterpolator((yw, xw), qx_n * scale, bounds_error=False, fill_value=None)
+    X, Y = np.meshgrid(cols * dx - x_centre, (np.arange(land.ny) + 0.5) * dy)
+    field.qx[:, idx] = fx(np.stack([Y, X], axis=-1))
+    # qy at the interior y faces (cells' centres)
+    cells = np.arange(i_in - half + 1, i_in + half)
+    fy = RegularGridInterpolator((yw, xw), qy_n * scale, bounds_error=False, fill_value=None)
+    X, Y = np.meshgrid((cells + 0.5) * dx - x_centre, np.arange(1, land.ny) * dy)
+    field.qy[1:-1, cells % land.nx] = fy(np.stack([Y, X], axis=-1))
+    return field, True
+
+
+@dataclass(frozen=True)
+class LandFlows:
+    """GasNetwork's flows around a land and its state, for one step.
+
+    mdot_in: through the upper gap into the land (+ down); mdot_out: through the lower
+    gap out of it; mdot_top: under the upper ring's lower flank into the land; mdot_bottom:
+    over the lower ring's upper flank into its groove [kg/s]; p_in, p_land [Pa]: above
+    the upper ring and in the land; T_gas [K].
+    """
+
+    mdot_in: float
+    mdot_out: float
+    mdot_top: float
+    mdot_bottom: float
+    p_in: float
+    p_land: float
+    T_gas: float
+
+
+def drive_for(land: Land, weights, predictor, flows: LandFlows, oil, T_oil, a_p, supply_mass,
+              x_supply, x_in, x_out, gap_width, groove_open):
+    """The :class:`~.land_oil.Drive` of one step and whether the predictor was used.
+
+    Gas volume flows at the land's density (isothermal ideal gas), mu_gas by
+    Sutherland, oil viscosity and density by :mod:`~.oil` at T_oil [K].
+    """
+    rho_gas = flows.p_land / (R_AIR * flows.T_gas)
+    i_in, i_out = land.cell(x_in), land.cell(x_out)
+    field, used = hybrid_field(land, weights, predictor, i_in, i_out, flows.mdot_in / rho_gas,
+                               flows.mdot_out / rho_gas, flows.mdot_top / rho_gas,
+                               flows.mdot_bottom / rho_gas, gap_width, flows.p_in, flows.p_land)
+    mu_oil = float(oil_props.viscosity(oil, T_oil))
+    rho_oil = float(oil_props.density(oil, T_oil))
+    drive = Drive(gas=field, mu_ratio=float(gas_viscosity(flows.T_gas)) / mu_oil,
+                  nu_oil=mu_oil / rho_oil, a_p=a_p, supply=supply_mass / rho_oil,
+                  i_supply=land.cell(x_supply), i_in=i_in, i_out=i_out, groove_open=groove_open)
+    return drive, used

@@ -1,0 +1,268 @@
+"""Liquid oil on a piston land driven by gas shear and inertia (seed 000 §3.4, Eq. 9-18).
+
+The land is unwrapped into a grid of nx (circumference x, periodic) by ny (axial y,
+down from the upper ring's lower flank) finite volumes holding the film thickness h.
+The mass balance of Eq. 16, dh/dt + d(theta)/dx + d(gamma)/dy = 0, is integrated with
+the face fluxes of Eq. 17:
+
+* gas shear, Couette-Poiseuille (Eq. 12-15): q_oil = (mu_g / mu_o) beta^2 (3 + beta) /
+  (1 - beta)^3 q_gas with beta = h / H, H the local depth of the gas channel and q_gas
+  the gas volume flow per unit width across the face (both directions);
+* inertia (Eq. 10-11, axial only): q_oil = -a_p h^3 / (3 nu_o), a_p positive toward the
+  crankcase (the oil is thrown up when the piston decelerates at TDC).
+
+Each flux takes the film of its upstream cell (donor cell) and every cell's outflow is
+capped at its content, so the scheme is exactly mass-conserving and h never becomes
+negative.  Boundaries: the upper flank is a wall except at the upper ring gap, where
+reverse gas flow carries oil up into the crown land and the chamber (LOC, seed 000
+§4.3, seed 001 Eq. 8); inertia presses oil against that flank but cannot lift it
+through the gap's ring-height passage.  The lower flank releases oil to the lower
+region at the lower ring gap (gas and inertia) and into the groove over the lower
+ring's upper flank (gas flowing into the groove, and inertia in the share of the flank
+clearance that is open).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .land_gas import CrossSection, circumferential_flow, resistance
+
+BETA_MAX = 0.9  # film over 90 % of the gas channel: the land is flooded, outside Eq. 15
+MAX_SUBSTEPS = 20000
+
+
+@dataclass(frozen=True)
+class Land:
+    """Grid of one land.
+
+    Parameters
+    ----------
+    circumference : float
+        pi times the bore [m].
+    section : CrossSection
+        Gas channel cross-section (height, clearance, chamfers).
+    nx, ny : int
+        Cells around and along the land [-].
+    """
+
+    circumference: float
+    section: CrossSection
+    nx: int
+    ny: int
+
+    @property
+    def dx(self) -> float:
+        return self.circumference / self.nx
+
+    @property
+    def dy(self) -> float:
+        return self.section.height / self.ny
+
+    def rows(self) -> tuple[np.ndarray, np.ndarray]:
+        """Channel depth at the row centres (ny,) and at the y faces (ny + 1,) [m]."""
+        y = np.arange(self.ny + 1) * self.dy
+        return self.section.depth(y[:-1] + 0.5 * self.dy), self.section.depth(y)
+
+    def cell(self, x: float) -> int:
+        """Column holding circumferential position x [m]."""
+        return int(np.floor(np.mod(x, self.circumference) / self.dx)) % self.nx
+
+
+@dataclass
+class GasField:
+    """Gas volume flow per unit width at the faces [m^2/s]: qx (ny, nx) at the x faces
+    (face i between cells i-1 and i, periodic), qy (ny + 1, nx) at the y faces
+    (row 0 = upper flank, ny = lower flank), positive toward +x and the crankcase."""
+
+    qx: np.ndarray
+    qy: np.ndarray
+
+
+def row_weights(land: Land) -> np.ndarray:
+    """Share of the circumferential flow in each row, from seed 000 Eq. 6's Poisson solve."""
+    res = resistance(land.section, n_axial=land.ny * 8)
+    w = res.g.reshape(land.ny, 8).mean(axis=1)
+    return w / w.sum()
+
+
+def far_field(land: Land, weights, i_in: int, i_out: int, Q_in: float, Q_out: float,
+              Q_top: float, Q_bottom: float) -> GasField:
+    """Pressure-driven gas flow of the whole land (seed 000 Eq. 6, linearized continuity).
+
+    Parameters
+    ----------
+    land : Land
+    weights : ndarray
+        Row shares of the circumferential flow (:func:`row_weights`) [-].
+    i_in, i_out : int
+        Columns of the upper and lower ring gaps [-].
+    Q_in : float
+        Volume flow into the land through the upper gap (negative: reverse) [m^3/s].
+    Q_out : float
+        Volume flow out through the lower gap [m^3/s].
+    Q_top : float
+        Inflow over the upper ring's lower flank, spread around the land [m^3/s].
+    Q_bottom : float
+        Outflow into the lower groove over its ring's upper flank [m^3/s].
+
+    Returns
+    -------
+    GasField
+        Face flows whose divergence is the uniform storage rate in every cell.
+    """
+    nx, ny, dx, dy = land.nx, land.ny, land.dx, land.dy
+    storage = (Q_in + Q_top - Q_out - Q_bottom) / nx / ny  # per cell [m^3/s]
+    x_faces = np.arange(nx) * dx
+    Qc = circumferential_flow(x_faces, land.circumference, [(i_in + 0.5) * dx, (i_out + 0.5) * dx],
+                              [Q_in, -Q_out], Q_in - Q_out)
+    Fx = weights[:, None] * Qc[None, :]  # volume flow through each x face [m^3/s]
+    Fy = np.empty((ny + 1, nx))
+    Fy[0] = Q_top / nx
+    Fy[0, i_in] += Q_in
+    net_x = Fx - np.roll(Fx, -1, axis=1)  # in through face i, out through face i+1
+    Fy[1:] = Fy[0] + np.cumsum(net_x - storage, axis=0)
+    return GasField(qx=Fx / dy, qy=Fy / dx)
+
+
+@dataclass
+class FilmState:
+    """Film thickness h (ny, nx) [m] and the volumes through the boundaries [m^3]."""
+
+    h: np.ndarray
+    supplied: float = 0.0
+    loc: float = 0.0
+    released_gap: float = 0.0
+    released_groove: float = 0.0
+    initial: float = 0.0
+    time: float = 0.0
+    extra: dict = field(default_factory=dict)
+
+
+def initial_state(land: Land, h0: float) -> FilmState:
+    h = np.full((land.ny, land.nx), float(h0))
+    return FilmState(h=h, initial=float(h.sum()) * land.dx * land.dy)
+
+
+def volume(land: Land, state: FilmState) -> float:
+    """Oil volume on the land [m^3]."""
+    return float(state.h.sum()) * land.dx * land.dy
+
+
+def balance(land: Land, state: FilmState) -> float:
+    """Land + LOC + released - supplied - initial: zero up to round-off [m^3]."""
+    return (volume(land, state) + state.loc + state.released_gap + state.released_groove
+            - state.supplied - state.initial)
+
+
+def shear_factor(h, H, mu_ratio):
+    """Oil flow per gas flow, seed 000 Eq. 15: (mu_g/mu_o) beta^2 (3 + beta) / (1 - beta)^3."""
+    b = h / H
+    return mu_ratio * b * b * (3.0 + b) / (1.0 - b) ** 3
+
+
+@dataclass(frozen=True)
+class Drive:
+    """What moves the oil during one step.
+
+    gas: face gas flows; mu_ratio: mu_gas / mu_oil [-]; nu_oil [m^2/s]; a_p [m/s^2];
+    supply: oil volume flow onto the land [m^3/s] at column i_supply of the top row;
+    i_in, i_out: gap columns; groove_open: open share of the lower ring's upper flank
+    clearance [-].
+    """
+
+    gas: GasField
+    mu_ratio: float
+    nu_oil: float
+    a_p: float
+    supply: float
+    i_supply: int
+    i_in: int
+    i_out: int
+    groove_open: float
+
+
+def step(land: Land, state: FilmState, drive: Drive, dt: float) -> FilmState:
+    """Advance the film by dt with explicit donor-cell sub-steps (CFL 0.45)."""
+    H_c, H_f = land.rows()
+    h = state.h.copy()
+    full = h >= BETA_MAX * H_c[:, None]
+    if full.any():
+        j, i = np.argwhere(full)[0]
+        raise ValueError(f"film h = {h[j, i]:g} m at row {j}, column {i} fills {BETA_MAX:.0%} of "
+                         f"the gas channel depth {H_c[j]:g} m: the land is flooded (outside "
+                         f"seed 000 Eq. 15)")
+    n_sub = _substeps(land, h, drive, H_c, dt)
+    dts = dt / n_sub
+    acc = np.zeros(4)  # supplied, loc, gap, groove
+    for _ in range(n_sub):
+        h, flows = _substep(land, h, drive, H_c, H_f, dts)
+        acc += flows
+    if not np.all(np.isfinite(h)):
+        raise ValueError("oil film became non-finite")
+    return FilmState(h=h, supplied=state.supplied + acc[0], loc=state.loc + acc[1],
+                     released_gap=state.released_gap + acc[2],
+                     released_groove=state.released_groove + acc[3], initial=state.initial,
+                     time=state.time + dt, extra=dict(rates=acc / dt))
+
+
+def _substeps(land, h, drive, H_c, dt):
+    h_max = max(float(h.max()), 1e-7)
+    beta = min(float((h / H_c[:, None]).max()), BETA_MAX)
+    c = shear_factor(beta, 1.0, drive.mu_ratio)
+    gas_speed = 4.0 * c / h_max  # d(q_oil)/dh per unit gas flow, beta^2 growth with margin
+    sx = gas_speed * np.abs(drive.gas.qx).max()
+    sy = gas_speed * np.abs(drive.gas.qy).max() + abs(drive.a_p) * h_max ** 2 / drive.nu_oil
+    rate = sx / land.dx + sy / land.dy
+    n = max(1, int(math.ceil(dt * rate / 0.45)))
+    if n > MAX_SUBSTEPS:
+        raise ValueError(f"oil transport needs {n} sub-steps in dt = {dt:g} s (CFL); "
+                         f"valid: at most {MAX_SUBSTEPS}")
+    return n
+
+
+def _substep(land, h, d: Drive, H_c, H_f, dt):
+    nx, ny, dx, dy = land.nx, land.ny, land.dx, land.dy
+    area = dx * dy
+    h = h.copy()
+    h[0, d.i_supply] += d.supply * dt / area
+    # x faces: face i between cells i-1 and i
+    qx = d.gas.qx
+    donor_x = np.where(qx > 0, np.roll(h, 1, axis=1), h)
+    Fx = shear_factor(donor_x, H_c[:, None], d.mu_ratio) * qx * dy  # [m^3/s]
+    # y faces, interior 1..ny-1 (face j between rows j-1 and j)
+    qy = d.gas.qy
+    Hf = H_f[:, None]
+    up, down = h[:-1], h[1:]
+    Fg = np.zeros((ny + 1, nx))
+    Fg[1:-1] = shear_factor(np.where(qy[1:-1] > 0, up, down), Hf[1:-1], d.mu_ratio) * qy[1:-1] * dx
+    inertia = -d.a_p / (3.0 * d.nu_oil)  # q = inertia * h^3, + downward
+    Fi = np.zeros((ny + 1, nx))
+    Fi[1:-1] = inertia * np.where(inertia > 0, up, down) ** 3 * dx
+    # upper flank: only reverse gas flow through the gap carries oil out
+    if qy[0, d.i_in] < 0:
+        Fg[0, d.i_in] = shear_factor(h[0, d.i_in], H_f[0], d.mu_ratio) * qy[0, d.i_in] * dx
+    # lower flank: gas into the groove / the gap, inertia at the gap and the open flank
+    hb = h[-1]
+    Fg[-1] = np.where(qy[-1] > 0, shear_factor(hb, H_f[-1], d.mu_ratio) * qy[-1] * dx, 0.0)
+    if inertia > 0:
+        share = np.full(nx, d.groove_open)
+        share[d.i_out] = 1.0
+        Fi[-1] = share * inertia * hb ** 3 * dx
+    Fy = Fg + Fi
+    # cap each cell's outflow at its content (keeps h >= 0, conserves mass exactly)
+    out = (np.maximum(np.roll(-Fx, 0, axis=1), 0.0) + np.maximum(np.roll(Fx, -1, axis=1), 0.0)
+           + np.maximum(-Fy[:-1], 0.0) + np.maximum(Fy[1:], 0.0))
+    scale = np.where(out * dt > h * area, h * area / np.maximum(out * dt, 1e-300), 1.0)
+    Fx = Fx * np.where(Fx > 0, np.roll(scale, 1, axis=1), scale)
+    Fy_s = Fy.copy()
+    Fy_s[1:-1] = Fy[1:-1] * np.where(Fy[1:-1] > 0, scale[:-1], scale[1:])
+    Fy_s[0] = Fy[0] * scale[0]  # only outflow (upward) exists there
+    Fy_s[-1] = Fy[-1] * scale[-1]
+    div = (np.roll(Fx, -1, axis=1) - Fx) + (Fy_s[1:] - Fy_s[:-1])
+    h = np.maximum(h - dt * div / area, 0.0)  # round-off below zero only
+    gap_out = Fy_s[-1, d.i_out] * dt
+    groove_out = (Fy_s[-1].sum() * dt) - gap_out
+    return h, np.array([d.supply * dt, -Fy_s[0].sum() * dt, gap_out, groove_out])

@@ -1,0 +1,126 @@
+"""Oil on the second land over many cycles, to equilibrium (seed 000 §4.3, Fig. 20-22).
+
+    python -m ringfmu.studies.land_oil [--scenario S] [--positive] [--offsets 2 5 10 ...]
+
+1. One engine cycle of the land's gas boundary (gap and flank flows, pressures) is taken
+   from the co-simulation of CrankKinematics, EngineCycle, GasNetwork and RingDynamics
+   through FMI (second of two cycles).  ``--positive`` widens the second ring's end gap so
+   that the second land vents and gas never flows back through the top ring gap, the
+   situation of seed 000's large-bore natural gas engine.
+2. The oil physics of the OilTransport unit (the same functions) replays that periodic
+   cycle in-process until the land's oil mass is steady, once per oil source position.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+from tqdm import tqdm
+
+from ..fmi.slaves.oil_transport import _REPO_MODELS, WEIGHTS
+from ..master import cosim, scenario as sc
+from ..physics import hybrid_flow, land_oil, oil as oil_props
+from ..physics.flow_predictor import FlowPredictor
+from ..physics.land_gas import CrossSection
+
+GAS_UNITS = ("CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics")
+DEFAULT_SCENARIO = Path(__file__).resolve().parents[3] / "scenarios" / "isuzu_4jj1_2000rpm.toml"
+
+
+def boundary_cycle(path=DEFAULT_SCENARIO, positive=False, step_deg=1.0, fmu_dir="fmus"):
+    """The land's gas boundary over the last of two cycles, through FMI."""
+    s = sc.load(path)
+    s = replace(s, units=list(GAS_UNITS), step_deg=step_deg,
+                start_values={u: s.start_values.get(u, {}) for u in GAS_UNITS})
+    if positive:
+        s.start_values["GasNetwork"] = dict(s.start_values["GasNetwork"], end_gap2=2.0e-3)
+    cols = cosim.run(s, fmu_dir=fmu_dir, cycles=2, progress=False)["columns"]
+    n = int(round(720.0 / step_deg))
+    last = slice(-n - 1, -1)
+    g = lambda name: np.asarray(cols[f"GasNetwork.{name}"])[last]
+    return dict(h=math.radians(step_deg) / s.speed, a_p=np.asarray(cols["CrankKinematics.a_p"])[last],
+                mdot_in=g("mdot_gap1"), mdot_out=g("mdot_gap2"), mdot_top=g("mdot_lower1"),
+                mdot_bottom=g("mdot_upper2"), p_in=g("p_crown"), p_land=g("p_land2"),
+                T_gas=g("T_gas_land2"), lift2=np.asarray(cols["RingDynamics.lift2"])[last],
+                theta=np.asarray(cols["CrankKinematics.theta"])[last])
+
+
+def equilibrium(cycle, phi_gap1=0.0, phi_gap2=120.0, phi_supply=10.0, supply=7.2e-3 / 3600,
+                bore=0.0954, section=CrossSection(6e-3, 0.3e-3, 0.3e-3, 0.3e-3), nx=300, ny=8,
+                T_oil=473.15, gap_width=0.45e-3, clearance2=0.3e-3, max_cycles=4000, tol=2e-3,
+                predictor=True):
+    """Replay the periodic cycle until the oil mass changes by < tol over 10 % of the run.
+
+    Returns per-cycle arrays (oil mass, LOC, release [kg]) and the final film.
+    """
+    land = land_oil.Land(math.pi * bore, section, nx, ny)
+    weights = land_oil.row_weights(land)
+    pred = FlowPredictor(_REPO_MODELS / WEIGHTS) if predictor else None
+    oil = oil_props.from_viscosity_grades(91.057e-6, 14.0e-6, 866.0, 1e-8)
+    x = lambda phi: phi / 360.0 * land.circumference
+    drives, used = [], 0
+    for k in range(len(cycle["a_p"])):
+        flows = hybrid_flow.LandFlows(*(float(cycle[n][k]) for n in (
+            "mdot_in", "mdot_out", "mdot_top", "mdot_bottom", "p_in", "p_land", "T_gas")))
+        d, u = hybrid_flow.drive_for(land, weights, pred, flows, oil, T_oil, float(cycle["a_p"][k]),
+                                     supply, x(phi_supply), x(phi_gap1), x(phi_gap2), gap_width,
+                                     1.0 - float(cycle["lift2"][k]) / clearance2)
+        drives.append(d)
+        used += u
+    state = land_oil.initial_state(land, 0.0)
+    hist = {"m_oil": [], "loc": [], "release": []}
+    rho = oil.rho0
+    bar = tqdm(range(max_cycles), desc=f"source {phi_supply - phi_gap1:+.0f} deg", leave=False)
+    for n in bar:
+        loc0, rel0 = state.loc, state.released_gap + state.released_groove
+        for d in drives:
+            state = land_oil.step(land, state, d, cycle["h"])
+        hist["m_oil"].append(land_oil.volume(land, state) * rho)
+        hist["loc"].append((state.loc - loc0) * rho)
+        hist["release"].append((state.released_gap + state.released_groove - rel0) * rho)
+        m = hist["m_oil"]
+        if n >= 50 and abs(m[-1] - m[int(0.9 * n)]) <= tol * m[-1]:
+            break
+    out = {k: np.array(v) for k, v in hist.items()}
+    out.update(state=state, land=land, predictor_steps=used, steps=len(drives),
+               balance=land_oil.balance(land, state) * rho)
+    return out
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--scenario", default=str(DEFAULT_SCENARIO))
+    p.add_argument("--positive", action="store_true", help="vent the second land (no reverse flow)")
+    p.add_argument("--offsets", type=float, nargs="+", default=[3.0, 6.0, 10.0, 20.0, 45.0, 90.0],
+                   help="oil source position downstream of the top ring gap [deg]")
+    p.add_argument("--supply", type=float, default=7.2, help="oil supply [g/h]")
+    p.add_argument("--max-cycles", type=int, default=4000)
+    p.add_argument("--out", default="results/land_oil")
+    args = p.parse_args(argv)
+    cycle = boundary_cycle(args.scenario, positive=args.positive)
+    cyc_s = cycle["h"] * len(cycle["a_p"])
+    reverse = float((cycle["mdot_in"] < 0).mean() * 720.0)
+    print(f"gas cycle: reverse flow through the top ring gap over {reverse:.0f} deg; "
+          f"blow-by through gap 1 {cycle['mdot_in'].mean() * 3600e3:.1f} g/h")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for off in args.offsets:
+        r = equilibrium(cycle, phi_supply=off, supply=args.supply * 1e-3 / 3600, max_cycles=args.max_cycles)
+        n = len(r["m_oil"])
+        to_gh = 3600e3 / cyc_s
+        rows.append((off, n, r["m_oil"][-1] * 1e6, r["loc"][-1] * to_gh, r["release"][-1] * to_gh,
+                     r["m_oil"][-1] / (args.supply * 1e-3 / 3600), r["predictor_steps"] / r["steps"],
+                     r["balance"]))
+        np.savez(out / f"source_{off:g}.npz", h=r["state"].h, **{k: r[k] for k in ("m_oil", "loc", "release")})
+    print("offset_deg cycles m_oil_mg LOC_g/h release_g/h residence_s predictor_share balance_kg")
+    for row in rows:
+        print("{:8.1f} {:6d} {:9.4g} {:10.4g} {:9.4g} {:9.4g} {:6.2f} {:9.2e}".format(*row))
+    return rows
+
+
+if __name__ == "__main__":
+    main()

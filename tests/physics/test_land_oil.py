@@ -1,0 +1,98 @@
+"""Oil on the land: fluxes of seed 000 Eq. 10-15 against analytic solutions, mass balance."""
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+
+from ringfmu.physics import land_oil
+from ringfmu.physics.land_gas import CrossSection
+
+LAND = land_oil.Land(math.pi * 0.0954, CrossSection(6e-3, 0.3e-3, 0.3e-3, 0.3e-3), 120, 8)
+MU_G, MU_O, NU_O = 2.5e-5, 4e-3, 4e-3 / 850.0
+
+
+def _two_layer(h, H, mu_o, mu_g, G):
+    """Oil (0..h) under gas (h..H) driven by dp/dx = G, no slip at 0 and H, velocity and
+    shear continuous at h (seed 000 Eq. 12-13): volume flows (Q_oil, Q_gas) per width."""
+    # u_o = G z^2/(2 mu_o) + A z,  u_g = G (z^2 - H^2)/(2 mu_g) + B (z - H),  mu_o A = mu_g B
+    B = (G / (2 * mu_g) * (h * h - H * H) - G / (2 * mu_o) * h * h) / (mu_g / mu_o * h - h + H)
+    A = mu_g / mu_o * B
+    q_o = quad(lambda z: G * z * z / (2 * mu_o) + A * z, 0.0, h)[0]
+    q_g = quad(lambda z: G * (z * z - H * H) / (2 * mu_g) + B * (z - H), h, H)[0]
+    return q_o, q_g
+
+
+@pytest.mark.parametrize("beta", [0.01, 0.05, 0.2, 0.5])
+def test_shear_factor_is_the_exact_two_layer_flow_for_a_thin_gas(beta):
+    H = 0.3e-3
+    q_o, q_g = _two_layer(beta * H, H, MU_O, MU_G, -1e4)
+    assert land_oil.shear_factor(beta * H, H, MU_G / MU_O) == pytest.approx(q_o / q_g, rel=3 * MU_G / MU_O / (1 - beta) ** 2)
+
+
+def _uniform_drive(qx=0.0, qy=None, a_p=0.0, i_in=0, i_out=60, groove_open=0.0):
+    gas = land_oil.GasField(qx=np.full((LAND.ny, LAND.nx), qx),
+                            qy=np.zeros((LAND.ny + 1, LAND.nx)) if qy is None else qy)
+    return land_oil.Drive(gas, MU_G / MU_O, NU_O, a_p, 0.0, 0, i_in, i_out, groove_open)
+
+
+def test_uniform_gas_flow_moves_a_uniform_film_with_the_couette_poiseuille_flux():
+    h0, qx = 5e-6, 2e-3
+    state = land_oil.initial_state(LAND, h0)
+    H_c, _ = LAND.rows()
+    new = land_oil.step(LAND, state, _uniform_drive(qx=qx), 1e-3)
+    np.testing.assert_allclose(new.h, h0, rtol=1e-12)  # divergence-free: stays uniform
+    # a pulse travels at the characteristic speed d(q_oil)/dh of Eq. 15
+    h = np.full((LAND.ny, LAND.nx), h0)
+    h[:, 10:20] = 2 * h0
+    state = land_oil.FilmState(h=h, initial=h.sum() * LAND.dx * LAND.dy)
+    flux = land_oil.shear_factor(h, H_c[:, None], MU_G / MU_O) * qx
+    dt = 0.2 * LAND.dx * h0 / flux.max()
+    new = land_oil.step(LAND, state, _uniform_drive(qx=qx), dt)
+    outflow = (h0 * 2 - new.h[:, 19]) * LAND.dx / dt  # the pulse's leading cell empties
+    inflow = (new.h[:, 20] - h0) * LAND.dx / dt
+    np.testing.assert_allclose(inflow, flux[:, 19] - flux[:, 20], rtol=1e-6)
+    np.testing.assert_allclose(outflow, flux[:, 19] - flux[:, 18], rtol=1e-6, atol=1e-20)
+
+
+def test_inertia_alone_releases_the_analytic_h3_flux_into_an_open_groove():
+    h0, a_p = 4e-6, -3000.0  # piston accelerating up: oil thrown toward the crankcase
+    state = land_oil.initial_state(LAND, h0)
+    dt = 1e-6
+    new = land_oil.step(LAND, state, _uniform_drive(a_p=a_p, groove_open=1.0), dt)
+    analytic = -a_p * h0 ** 3 / (3 * NU_O) * LAND.circumference  # seed 000 Eq. 11 [m^3/s]
+    assert (new.released_groove + new.released_gap) / dt == pytest.approx(analytic, rel=1e-9)
+    assert land_oil.balance(LAND, new) == pytest.approx(0.0, abs=1e-22)
+
+
+def test_closed_land_conserves_oil_under_advection_and_inertia():
+    """Gas around the land, inertia toward the upper flank (a wall): nothing leaves."""
+    rng = np.random.default_rng(1)
+    h = rng.random((LAND.ny, LAND.nx)) * 20e-6
+    state = land_oil.FilmState(h=h, initial=h.sum() * LAND.dx * LAND.dy)
+    v0 = land_oil.volume(LAND, state)
+    for k in range(200):
+        qx = 3e-3 * np.sin(0.05 * k)
+        state = land_oil.step(LAND, state, _uniform_drive(qx=qx, a_p=3000.0 * (1.0 + math.cos(0.1 * k))), 2e-4)
+    assert state.loc == 0.0 and state.released_gap == 0.0 and state.released_groove == 0.0
+    assert land_oil.volume(LAND, state) == pytest.approx(v0, rel=1e-13)
+    assert state.h.min() >= 0.0
+
+
+def test_film_never_negative_under_strong_reverse_flow_and_loc_is_accounted():
+    weights = land_oil.row_weights(LAND)
+    gas = land_oil.far_field(LAND, weights, 0, 60, -2e-4, 0.0, 0.0, 0.0)  # strong reverse flow
+    state = land_oil.initial_state(LAND, 10e-6)
+    drive = land_oil.Drive(gas, MU_G / MU_O, NU_O, 2e4, 0.0, 0, 0, 60, 0.0)
+    for _ in range(300):
+        state = land_oil.step(LAND, state, drive, 5e-4)
+        assert state.h.min() >= 0.0
+    assert state.loc > 0.0
+    assert land_oil.balance(LAND, state) == pytest.approx(0.0, abs=1e-20)
+    assert state.h[0, 0] < 1e-3 * 10e-6 or state.h[0, 0] < state.h[0, 30]  # the gap cell drains
+
+
+def test_flooded_land_is_refused_naming_the_depth():
+    state = land_oil.initial_state(LAND, 0.29e-3)
+    with pytest.raises(ValueError, match="gas channel depth"):
+        land_oil.step(LAND, state, _uniform_drive(qx=1e-3), 1e-4)
