@@ -61,6 +61,28 @@ def _lubrication_loads():
                     dtype=[("time", float), ("x_p", float), ("F_radial1", float), ("q_ocr1", float)])
 
 
+def _land_flows():
+    """One cycle at 1 deg of the second land's boundary: the diesel cylinder pressure above
+    the top ring, a second land lagging it by 88 deg at 5.5 % (GasNetwork's behaviour), the
+    gap flows from the orifice equation (so gas flows back through the top ring gap when
+    the land exceeds the cylinder), 7.2 g/h of oil supplied 5 deg behind the top ring gap."""
+    from ringfmu.physics import kinematics as k
+    from ringfmu.physics import orifice
+
+    cyl = _cylinder_pressure()[:721]
+    theta = np.arange(0.0, 721.0)
+    p_crown = cyl["p_cyl"]
+    p_land = 1.5e5 + 0.055 * np.interp((theta - 88.0) % 720.0, theta, p_crown)
+    gap1 = orifice.mass_flow(0.65 * 0.45e-3 * 0.35e-3, p_crown, 500.0, p_land, 460.0)
+    gap2 = orifice.mass_flow(0.65 * 0.7e-3 * 0.2e-3, p_land, 460.0, 1.2e5, 430.0)
+    geom = k.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
+    a_p = k.piston_motion(geom, np.radians(theta), 2000 * np.pi / 30)[2]
+    supply = np.full(721, 7.2e-3 / 3600)
+    cols = (cyl["time"], gap1, gap2, p_crown, p_land, a_p, supply)
+    return np.array(list(zip(*cols)), dtype=[(n, float) for n in (
+        "time", "mdot_gap1", "mdot_gap2", "p_crown", "p_land2", "a_p", "mdot_supply")])
+
+
 #: unit -> keyword arguments of simulate_fmu
 CASES = {
     "CrankKinematics": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720),
@@ -71,6 +93,8 @@ CASES = {
                          start_values={"dist_amp2": 12e-6, "dist_amp4": 2e-6}),
     "RingLinerLubrication": dict(stop_time=CYCLE_S / 2, output_interval=CYCLE_S / 720,
                                  input=_lubrication_loads(), start_values={"n_nodes": 300}),
+    "OilTransport": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_land_flows(),
+                         start_values={"phi_gap1": 0.0, "phi_gap2": 120.0, "phi_supply": 5.0}),
 }
 
 

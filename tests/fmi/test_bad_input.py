@@ -218,3 +218,39 @@ def test_nan_load_is_refused(lubrication):
 def test_a_face_profile_that_misses_the_film_is_refused(lubrication):
     _initialization_fails(lubrication, "face_offset1 = 0.002 m puts the barrel minimum off the face",
                           face_offset1=2e-3)  # face 1 is 2.3 mm wide
+
+
+@pytest.fixture
+def land(unit):
+    return unit("OilTransport")
+
+
+def test_chamfers_taller_than_the_land_fail_initialization(land):
+    _initialization_fails(land, "chamfer_top + chamfer_bottom", chamfer_top=3e-3, chamfer_bottom=3e-3,
+                          h_land2=5e-3)
+
+
+def test_second_ring_lift_beyond_its_clearance_is_refused_and_the_film_is_kept(land):
+    land.initialize(mdot_supply=1e-5, mdot_gap1=1e-4, p_crown=20e5, p_land2=5e5)
+    land.fmu.doStep(0.0, 1e-4)
+    before = land.get("m_oil_land2")
+    land.set(lift2=1e-3)
+    assert _error_status(lambda: land.fmu.doStep(1e-4, 1e-4)) == 3
+    assert any("lift2 = 0.001 m exceeds clearance2" in m for m in land.errors())
+    assert land.get("m_oil_land2") == before > 0.0
+    land.set(lift2=0.0)
+    land.fmu.doStep(1e-4, 1e-4)
+    assert land.get("m_oil_land2") > before
+
+
+def test_oil_flooding_the_land_is_an_error_naming_the_channel_depth(land):
+    land.initialize(mdot_supply=0.5)
+    assert _error_status(lambda: land.fmu.doStep(0.0, 1e-4)) == 3
+    assert any("gas channel depth" in m for m in land.errors()), land.errors()
+    assert land.get("m_supplied") == 0.0  # the refused step changed nothing
+
+
+def test_negative_oil_supply_is_refused_naming_the_range(land):
+    land.initialize()
+    assert _error_status(lambda: land.set(mdot_supply=-1e-6)) == 3
+    assert any("mdot_supply = -1e-06 kg/s is outside the valid range" in m for m in land.errors())

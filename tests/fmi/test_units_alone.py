@@ -36,3 +36,12 @@ def test_crank_reference_is_the_exact_kinematics(fmu_dir):
     x, v, a, _ = k.piston_motion(g, np.radians(theta), omega)
     np.testing.assert_allclose(ref["x_p"], x, atol=1e-12)
     np.testing.assert_allclose(ref["a_p"], a, rtol=1e-9)
+
+
+def test_oil_transport_reference_conserves_the_oil_it_is_given():
+    ref = read_reference("OilTransport")
+    supplied = 7.2e-3 / 3600 * ref["time"]  # the case's constant supply
+    np.testing.assert_allclose(ref["m_supplied"], supplied, rtol=1e-9, atol=1e-18)
+    total = ref["m_oil_land2"] + ref["m_loc"] + ref["m_released"]
+    np.testing.assert_allclose(total, ref["m_supplied"], rtol=1e-9, atol=1e-18)
+    assert np.all(ref["h_max"] >= 0.0) and ref["predictor_active"].max() == 1.0

@@ -62,6 +62,11 @@ def summary(result) -> list[str]:
                      f"reverse flow in the top ring gap over {np.mean(gap1 < 0) * 720:.0f} deg")
     if "EngineCycle.imep" in cols:
         lines.append(f"IMEP {cols['EngineCycle.imep'][-1] / 1e5:.2f} bar")
+    if "OilTransport.m_oil_land2" in cols:
+        rate = lambda key: np.mean(cols[f"OilTransport.{key}"][last]) * 3.6e6
+        lines.append(f"second land: {cols['OilTransport.m_oil_land2'][-1] * 1e6:.4g} mg of oil, "
+                     f"supplied {rate('mdot_supplied'):.4g} g/h, released {rate('mdot_release'):.4g} g/h, "
+                     f"LOC through the top ring gap {rate('mdot_loc_gap1'):.4g} g/h")
     return lines
 
 

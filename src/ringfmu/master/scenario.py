@@ -19,7 +19,7 @@ from ..fmi.si_units import to_si
 ENGINE_ALIASES = {"speed": ("speed", "omega")}
 #: the units a scenario runs unless its [system] units says otherwise, in coupling order
 DEFAULT_SYSTEM = ("CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics",
-                  "RingLinerLubrication")
+                  "RingLinerLubrication", "OilTransport")
 #: the coupling of the present units: (source unit, output, target unit, input)
 CONNECTIONS = (
     ("CrankKinematics", "theta", "EngineCycle", "theta"),
@@ -39,6 +39,12 @@ CONNECTIONS = (
        for q in ("q", "clearance"))),
     # friction goes back to the ring dynamics one step later
     *((("RingLinerLubrication", f"F_fric{i}", "RingDynamics", f"F_fric{i}") for i in (1, 2, 3))),
+    # the second land: gas from the network, oil the top ring scrapes down onto it
+    *((("GasNetwork", q, "OilTransport", q) for q in (
+        "mdot_gap1", "mdot_gap2", "mdot_lower1", "mdot_upper2", "p_crown", "p_land2", "T_gas_land2"))),
+    ("CrankKinematics", "a_p", "OilTransport", "a_p"),
+    ("RingDynamics", "lift2", "OilTransport", "lift2"),
+    ("RingLinerLubrication", "mdot_down_scrape1", "OilTransport", "mdot_supply"),
 )
 
 

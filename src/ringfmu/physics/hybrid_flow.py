@@ -97,7 +97,9 @@ def drive_for(land: Land, weights, predictor, flows: LandFlows, oil, T_oil, a_p,
     """The :class:`~.land_oil.Drive` of one step and whether the predictor was used.
 
     Gas volume flows at the land's density (isothermal ideal gas), mu_gas by
-    Sutherland, oil viscosity and density by :mod:`~.oil` at T_oil [K].
+    Sutherland, oil viscosity and density by :mod:`~.oil` at T_oil [K].  The film is
+    kept as the volume its mass has at the oil's reference density (rho0), so that the
+    oil mass balance holds while T_oil changes; the kinematics use the density at T_oil.
     """
     rho_gas = flows.p_land / (R_AIR * flows.T_gas)
     i_in, i_out = land.cell(x_in), land.cell(x_out)
@@ -107,6 +109,6 @@ def drive_for(land: Land, weights, predictor, flows: LandFlows, oil, T_oil, a_p,
     mu_oil = float(oil_props.viscosity(oil, T_oil))
     rho_oil = float(oil_props.density(oil, T_oil))
     drive = Drive(gas=field, mu_ratio=float(gas_viscosity(flows.T_gas)) / mu_oil,
-                  nu_oil=mu_oil / rho_oil, a_p=a_p, supply=supply_mass / rho_oil,
+                  nu_oil=mu_oil / rho_oil, a_p=a_p, supply=supply_mass / oil.rho0,
                   i_supply=land.cell(x_supply), i_in=i_in, i_out=i_out, groove_open=groove_open)
     return drive, used

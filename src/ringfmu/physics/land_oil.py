@@ -188,17 +188,13 @@ def step(land: Land, state: FilmState, drive: Drive, dt: float) -> FilmState:
     """Advance the film by dt with explicit donor-cell sub-steps (CFL 0.45)."""
     H_c, H_f = land.rows()
     h = state.h.copy()
-    full = h >= BETA_MAX * H_c[:, None]
-    if full.any():
-        j, i = np.argwhere(full)[0]
-        raise ValueError(f"film h = {h[j, i]:g} m at row {j}, column {i} fills {BETA_MAX:.0%} of "
-                         f"the gas channel depth {H_c[j]:g} m: the land is flooded (outside "
-                         f"seed 000 Eq. 15)")
+    _check_not_flooded(h, H_c)
     n_sub = _substeps(land, h, drive, H_c, dt)
     dts = dt / n_sub
     acc = np.zeros(4)  # supplied, loc, gap, groove
     for _ in range(n_sub):
         h, flows = _substep(land, h, drive, H_c, H_f, dts)
+        _check_not_flooded(h, H_c)
         acc += flows
     if not np.all(np.isfinite(h)):
         raise ValueError("oil film became non-finite")
@@ -206,6 +202,15 @@ def step(land: Land, state: FilmState, drive: Drive, dt: float) -> FilmState:
                      released_gap=state.released_gap + acc[2],
                      released_groove=state.released_groove + acc[3], initial=state.initial,
                      time=state.time + dt, extra=dict(rates=acc / dt))
+
+
+def _check_not_flooded(h, H_c):
+    full = h >= BETA_MAX * H_c[:, None]
+    if full.any():
+        j, i = np.argwhere(full)[0]
+        raise ValueError(f"film h = {h[j, i]:g} m at row {j}, column {i} fills {BETA_MAX:.0%} of "
+                         f"the gas channel depth {H_c[j]:g} m: the land is flooded (outside "
+                         f"seed 000 Eq. 15); valid: h < {BETA_MAX * H_c[j]:g} m")
 
 
 def _substeps(land, h, drive, H_c, dt):

@@ -7,7 +7,8 @@ of Fig. 10 around the top ring gap), weights from the FMU's resources
 (``flowfield.pt``, made by ``ringfmu train-flowfield``).
 
 Defaults: the second land of the GasNetwork unit (6 mm high, 0.30 mm clearance, 0.3 mm
-chamfers), the top ring's hot end gap 0.45 mm, SAE 10W40.
+chamfers, 460 K), the top ring's hot end gap 0.45 mm, the gap positions of RingDynamics
+(0, 120 deg; oil supplied at the oil ring gap, 240 deg), SAE 10W40.
 """
 from __future__ import annotations
 
@@ -71,19 +72,20 @@ def _interface():
         input_("a_p", 0.0, "m/s2", "Piston acceleration, + toward the crankcase", min=-1e6, max=1e6),
         input_("mdot_supply", 0.0, "kg/s", "Oil onto the land (top ring down-scraping)",
                display_unit="g/h", min=0.0, max=1.0),
-        input_("phi_supply", 0.0, "deg", "Circumferential position of the supply (oil ring gap)",
+        input_("phi_supply", 240.0, "deg", "Circumferential position of the supply (oil ring gap)",
                min=-360.0, max=720.0),
-        input_("phi_gap1", 180.0, "deg", "Circumferential position of the top ring gap",
+        input_("phi_gap1", 0.0, "deg", "Circumferential position of the top ring gap",
                min=-360.0, max=720.0),
-        input_("phi_gap2", 0.0, "deg", "Circumferential position of the second ring gap",
+        input_("phi_gap2", 120.0, "deg", "Circumferential position of the second ring gap",
                min=-360.0, max=720.0),
         input_("lift2", 0.0, "m", "Axial lift of the second ring from its lower flank",
                display_unit="mm", min=0.0, max=2e-3),
-        input_("T_oil", 473.15, "K", "Oil (piston land) temperature", display_unit="degC",
+        input_("T_oil", 460.0, "K", "Oil (piston land) temperature", display_unit="degC",
                min=250.0, max=700.0),
     )
     outs = (
         output("m_oil_land2", "kg", "Oil on the second land", display_unit="g"),
+        output("mdot_supplied", "kg/s", "Oil supplied to the land (step mean)", **_FLOW),
         output("mdot_release", "kg/s", "Oil released to the lower region (gap + groove)", **_FLOW),
         output("mdot_release_gap2", "kg/s", "Oil released through the second ring gap", **_FLOW),
         output("mdot_release_groove2", "kg/s", "Oil released into groove 2", **_FLOW),
@@ -165,7 +167,7 @@ class OilTransport(RingSlave):
         rates = self.film.extra.get("rates", np.zeros(4)) * rho
         self.mdot_loc_gap1, self.mdot_release_gap2, self.mdot_release_groove2 = (
             float(rates[1]), float(rates[2]), float(rates[3]))
-        self.mdot_release = float(rates[2] + rates[3])
+        self.mdot_release, self.mdot_supplied = float(rates[2] + rates[3]), float(rates[0])
         f = self.film
         self.m_oil_land2 = land_oil.volume(self.land, f) * rho
         self.m_loc, self.m_supplied = f.loc * rho, f.supplied * rho
