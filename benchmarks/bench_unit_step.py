@@ -46,10 +46,22 @@ DRIVERS = {
     "RingLinerLubrication": {"x_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[0],
                              "F_radial1": lambda i: 300.0 + 2.5e-3 * TABLE.state(theta(i))[0],
                              "p_above1": lambda i: TABLE.state(theta(i))[0]},
+    "OilTransport": {"p_crown": lambda i: TABLE.state(theta(i))[0], "p_land2": lambda i: 5e5,
+                     "mdot_gap1": lambda i: land_gap_flow(i),
+                     "mdot_supply": lambda i: 2e-6,
+                     "a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2]},
     "RingDynamics": {"p_above1": lambda i: TABLE.state(theta(i))[0],
                      "p_behind1": lambda i: TABLE.state(theta(i))[0],
                      "a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2]},
 }
+
+
+def land_gap_flow(i):
+    """Top-ring gap flow onto a 5 bar second land (orifice, as GasNetwork's gap)."""
+    from ringfmu.physics import orifice
+
+    return float(orifice.mass_flow(0.65 * 0.45e-3 * 0.35e-3, TABLE.state(theta(i))[0], 500.0,
+                                   5e5, 460.0))
 
 
 def initialized(name, **params):
@@ -92,6 +104,8 @@ def physics_run(name):
         return ring_physics_run()
     if name == "RingLinerLubrication":
         return lubrication_physics_run()
+    if name == "OilTransport":
+        return land_oil_physics_run()
     slave = initialized("GasNetwork")
     net, t_land = slave.net, slave._t_land()
     st = [slave.state, TABLE.state(0.0)[0]]
@@ -167,6 +181,28 @@ def lubrication_physics_run():
     return run
 
 
+def land_oil_physics_run():
+    """Hybrid gas field (with the predictor) and film step of the second land, called directly."""
+    from ringfmu.physics import hybrid_flow, land_oil
+
+    slave = initialized("OilTransport")
+    st = [slave.film]
+    clock = [0]
+    x = lambda phi: phi / 360.0 * slave.land.circumference
+
+    def run(n):
+        for _ in range(n):
+            i = clock[0] = clock[0] + 1
+            flows = hybrid_flow.LandFlows(land_gap_flow(i), 0.0, 0.0, 0.0, TABLE.state(theta(i))[0],
+                                          5e5, 450.0)
+            a = k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2]
+            drive, _ = hybrid_flow.drive_for(slave.land, slave.weights, slave.predictor, flows,
+                                             slave.oil, 460.0, a, 2e-6, x(240.0), x(0.0), x(120.0),
+                                             0.45e-3, 1.0)
+            st[0] = land_oil.step(slave.land, st[0], drive, H)
+    return run
+
+
 def map_init_time():
     """Seconds to build the conformability maps of the default RingDynamics."""
     t0 = time.perf_counter()
@@ -209,7 +245,8 @@ def main():
         for path in paths:
             run, fmu = fmi_run(path, str(Path(tmp) / path.stem))
             n = {"GasNetwork": max(args.steps // 10, 50), "RingDynamics": max(args.steps // 10, 50),
-                 "RingLinerLubrication": max(args.steps // 50, 20)}.get(path.stem, args.steps)
+                 "RingLinerLubrication": max(args.steps // 50, 20),
+                 "OilTransport": max(args.steps // 10, 50)}.get(path.stem, args.steps)
             t_phys = best(physics_run(path.stem), n)
             t_slave = best(slave_run(path.stem), n)
             t_fmi = best(run, n)

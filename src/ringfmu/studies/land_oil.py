@@ -50,7 +50,7 @@ def boundary_cycle(path=DEFAULT_SCENARIO, positive=False, step_deg=1.0, fmu_dir=
 
 def equilibrium(cycle, phi_gap1=0.0, phi_gap2=120.0, phi_supply=10.0, supply=7.2e-3 / 3600,
                 bore=0.0954, section=CrossSection(6e-3, 0.3e-3, 0.3e-3, 0.3e-3), nx=300, ny=8,
-                T_oil=473.15, gap_width=0.45e-3, clearance2=0.3e-3, max_cycles=4000, tol=2e-3,
+                T_oil=460.0, gap_width=0.45e-3, clearance2=0.3e-3, max_cycles=4000, tol=5e-3,
                 predictor=True):
     """Replay the periodic cycle until the oil mass changes by < tol over 10 % of the run.
 
@@ -112,13 +112,17 @@ def main(argv=None):
         r = equilibrium(cycle, phi_supply=off, supply=args.supply * 1e-3 / 3600, max_cycles=args.max_cycles)
         n = len(r["m_oil"])
         to_gh = 3600e3 / cyc_s
-        rows.append((off, n, r["m_oil"][-1] * 1e6, r["loc"][-1] * to_gh, r["release"][-1] * to_gh,
+        out_rate = (r["loc"] + r["release"]) * to_gh
+        settled = int(np.argmax(out_rate >= 0.95 * args.supply)) + 1 if out_rate.max() >= 0.95 * args.supply else -1
+        rows.append((off, n, settled, r["m_oil"][-1] * 1e6, r["loc"][-1] * to_gh, r["release"][-1] * to_gh,
                      r["m_oil"][-1] / (args.supply * 1e-3 / 3600), r["predictor_steps"] / r["steps"],
                      r["balance"]))
+        print("  history (every 100 cycles) m_oil mg:", np.round(r["m_oil"][99::100] * 1e6, 4).tolist(),
+              " LOC g/h:", np.round(r["loc"][99::100] * to_gh, 4).tolist(), flush=True)
         np.savez(out / f"source_{off:g}.npz", h=r["state"].h, **{k: r[k] for k in ("m_oil", "loc", "release")})
-    print("offset_deg cycles m_oil_mg LOC_g/h release_g/h residence_s predictor_share balance_kg")
+    print("offset_deg cycles cycles_to_95% m_oil_mg LOC_g/h release_g/h residence_s predictor_share balance_kg")
     for row in rows:
-        print("{:8.1f} {:6d} {:9.4g} {:10.4g} {:9.4g} {:9.4g} {:6.2f} {:9.2e}".format(*row))
+        print("{:8.1f} {:6d} {:6d} {:9.4g} {:10.4g} {:9.4g} {:9.4g} {:6.2f} {:9.2e}".format(*row))
     return rows
 
 
