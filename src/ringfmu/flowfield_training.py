@@ -109,7 +109,8 @@ def train(n_train=320, n_test=40, n_base=6, epochs=300, seed=2025, workers=2, ou
                 metrics=metrics)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    torch.save(dict(state_dict=net.state_dict(), lo=LO, hi=HI, base_params=base_p,
+    torch.save(dict(state_dict=net.state_dict(), lo=LO, hi=HI, max_ratio=MAX_PRESSURE_RATIO,
+                    base_params=base_p,
                     base_fields=base_f, test_params=test_p, metrics=metrics, info=info),
                out / WEIGHTS)
     (out / "flowfield.json").write_text(json.dumps(info, indent=2) + "\n")

@@ -69,6 +69,9 @@ def test_predictor_refuses_parameters_outside_its_design_space(predictor):
     assert predictor.in_design_space(p)
     p[0] = 20e-3  # a 20 mm land
     assert not predictor.in_design_space(p)
+    p = CASE.params()
+    p[7] = 10.0 * p[8]  # choked: pressure ratio 10 beyond the trained 8
+    assert not predictor.in_design_space(p)
 
 
 def test_training_is_reproducible(tmp_path):

@@ -82,12 +82,13 @@ class FlowPredictor:
         self.lo, self.hi = np.asarray(data["lo"]), np.asarray(data["hi"])
         self.base_params = np.asarray(data["base_params"])
         self.base_fields = torch.as_tensor(np.asarray(data["base_fields"]), dtype=torch.float32)
+        self.max_ratio = float(data["max_ratio"])
         self.metrics = data.get("metrics", {})
 
     def in_design_space(self, params) -> bool:
-        """True when every parameter lies inside the ranges the net was trained on."""
+        """True when every parameter and the pressure ratio lie inside the trained ranges."""
         p = np.asarray(params, dtype=float)
-        return bool(np.all(p >= self.lo) and np.all(p <= self.hi))
+        return bool(np.all(p >= self.lo) and np.all(p <= self.hi) and p[-2] <= self.max_ratio * p[-1])
 
     def base_index(self, params) -> int:
         """The base profile whose geometry is nearest (normalised Euclidean distance)."""
