@@ -44,7 +44,7 @@ CONNECTIONS = (
         "mdot_gap1", "mdot_gap2", "mdot_lower1", "mdot_upper2", "p_crown", "p_land2", "T_gas_land2"))),
     ("CrankKinematics", "a_p", "OilTransport", "a_p"),
     ("RingDynamics", "lift2", "OilTransport", "lift2"),
-    ("RingLinerLubrication", "mdot_down_scrape1", "OilTransport", "mdot_supply"),
+    ("RingLinerLubrication", "mdot_to_land2", "OilTransport", "mdot_supply"),
 )
 
 
