@@ -237,12 +237,13 @@ def slave_run(name):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--steps", type=int, default=2000)
+    ap.add_argument("--units", nargs="*", default=None, help="only these units (default: all)")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         paths = build(Path(tmp) / "fmus")
         print(f"one communication step of {STEP_DEG} deg at 2000 rpm, best of 3 x {args.steps} steps")
         print(f"{'unit':16s} {'physics':>10s} {'slave':>10s} {'fmi':>10s}  fmi/physics  fmi/slave")
-        for path in paths:
+        for path in (p for p in paths if not args.units or p.stem in args.units):
             run, fmu = fmi_run(path, str(Path(tmp) / path.stem))
             n = {"GasNetwork": max(args.steps // 10, 50), "RingDynamics": max(args.steps // 10, 50),
                  "RingLinerLubrication": max(args.steps // 50, 20),
@@ -254,7 +255,8 @@ def main():
             fmu.freeInstance()
             print(f"{path.stem:16s} {t_phys * 1e6:8.1f}us {t_slave * 1e6:8.1f}us {t_fmi * 1e6:8.1f}us"
                   f"  {t_fmi / t_phys:10.2f}x {t_fmi / t_slave:9.2f}x")
-        print(f"RingDynamics conformability maps (3 rings, 18 load levels): {map_init_time():.2f} s")
+        if not args.units or "RingDynamics" in args.units:
+            print(f"RingDynamics conformability maps (3 rings, 18 load levels): {map_init_time():.2f} s")
 
 
 if __name__ == "__main__":
