@@ -1,0 +1,169 @@
+"""LinerVaporization unit: multi-species oil evaporation from the exposed liner.
+
+Physics: :mod:`ringfmu.physics.liner_vapor` (seed 000 §3.5, Eq. 18-24; species data from
+the `chemicals` library).  Below the oil control ring's TDC the film is laid anew each
+time that ring passes (RingLinerLubrication's film, 5 um by default as in seed 000
+§4.2); above it (the dry region) only the top ring's gap vortex leaves oil, in a sector
+that turns with the top ring (seed 000 Fig. 14).
+
+Defaults chosen here (no composition is published in the seeds): a base oil as six
+n-alkanes from C22 to C36 (mole fractions 2, 8, 25, 30, 25, 10 %), light ends the
+size of a 10W base stock's (Noack-type volatility; `chemicals` lacks consistent data for
+C34, C38 and C40 and such species are refused); liner 180 degC at the top ring's
+TDC falling to 120 degC at the bottom of the stroke (as RingLinerLubrication); vortex
+sector 12 deg, 1 um left by a flooded top ring in it.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ...physics import liner_vapor as lv
+from ...physics import oil as oil_props
+from ..interface import FmiError, input_, output, parameter
+from ..slave import RingSlave
+from .crank_kinematics import BORE
+from .oil_params import OIL, make_oil, oil_problems
+
+N_SPECIES = 6
+N_LINER_IN = 8  # RingLinerLubrication's h_liner1..8
+DEFAULT_SPECIES = "docosane, tetracosane, hexacosane, octacosane, dotriacontane, hexatriacontane"
+DEFAULT_X = (0.02, 0.08, 0.25, 0.30, 0.25, 0.10)
+
+
+def _interface():
+    params = (
+        BORE,
+        parameter("stroke", 0.1049, "m", "Stroke", display_unit="mm", min=1e-3, max=5.0),
+        parameter("z_ocr", 18.0e-3, "m", "Oil control ring below the top ring (its TDC bounds "
+                  "the dry region)", display_unit="mm", min=1e-4, max=0.3),
+        parameter("T_liner_top", 453.15, "K", "Liner temperature at the top ring's TDC",
+                  display_unit="degC", min=250.0, max=800.0),
+        parameter("T_liner_bottom", 393.15, "K", "Liner temperature at the bottom of the stroke",
+                  display_unit="degC", min=250.0, max=800.0),
+        parameter("species", DEFAULT_SPECIES, None, f"Oil pseudo-species (names the chemicals "
+                  f"library knows), comma-separated, 1 to {N_SPECIES}"),
+        *(parameter(f"x{k}", x, None, f"Mole fraction of species {k} in fresh oil", min=0.0, max=1.0)
+          for k, x in enumerate(DEFAULT_X, start=1)),
+        *OIL,
+        parameter("h_vortex", 1e-6, "m", "Film a flooded top ring leaves in its gap vortex",
+                  display_unit="um", min=0.0, max=1e-4),
+        parameter("vortex_width", 12.0, "deg", "Circumferential width of the gap vortex region",
+                  min=0.0, max=360.0),
+        parameter("phi_gap1", 0.0, "deg", "Top ring gap position at t = 0", min=-360.0, max=720.0),
+        parameter("n_nodes", 80, None, "Liner nodes over the stroke", min=10, max=5000),
+    )
+    ins = (
+        input_("p_cyl", 1e5, "Pa", "Cylinder pressure", display_unit="bar", min=1.0, max=1e9),
+        input_("h_gas", 500.0, "W/(m2.K)", "Woschni heat transfer coefficient (EngineCycle)",
+               min=0.0, max=1e6),
+        input_("x_p", 0.0, "m", "Piston position below TDC", display_unit="mm", min=0.0, max=5.0),
+        input_("omega", 2000.0 * math.pi / 30.0, "rad/s", "Engine speed", display_unit="rpm",
+               min=1.0, max=2000.0),
+        input_("ring_speed", 0.0, "rad/s", "Rotation speed of the top ring in its groove",
+               display_unit="rpm", min=-1e3, max=1e3),
+        *(input_(f"h_liner{k}", 5e-6, "m", f"Film the oil control ring leaves at z = ({k} - 1/2) "
+                 f"stroke / {N_LINER_IN}", display_unit="um", min=0.0, max=1e-3)
+          for k in range(1, N_LINER_IN + 1)),
+    )
+    flow = dict(display_unit="g/h")
+    outs = (
+        output("mdot_vap", "kg/s", "Evaporation rate, whole liner", **flow),
+        output("mdot_vap_below", "kg/s", "Evaporation below the dry region", **flow),
+        output("mdot_vap_dry", "kg/s", "Evaporation in the dry region", **flow),
+        *(output(f"mdot_vap{k}", "kg/s", f"Evaporation of species {k}", **flow)
+          for k in range(1, N_SPECIES + 1)),
+        output("mdot_vap_cycle", "kg/s", "Mean evaporation over the last complete cycle", **flow),
+        output("m_vap", "kg", "Oil evaporated since t = 0", display_unit="g"),
+        output("m_film", "kg", "Oil on the liner", display_unit="g"),
+        output("m_balance", "kg", "Film + evaporated + taken back - laid (zero)", display_unit="g"),
+        *(output(f"y_ocr{k}", None, f"Mass fraction of species {k} in the film at the oil "
+                 f"control ring's TDC") for k in range(1, N_SPECIES + 1)),
+    )
+    return params + ins + outs
+
+
+class LinerVaporization(RingSlave):
+    """Multi-species evaporation of the liner film: below and within the dry region."""
+
+    description = ("Liner oil vaporization (seed 000 Eq. 18-24): Woschni heat transfer, "
+                   "Chilton-Colburn mass transfer, Raoult + Antoine, several pseudo-species")
+    default_experiment_times = (0.0, 0.06, 1.0 / 12000.0)
+    interface = _interface()
+    shared_state = ("liner", "species_data", "fresh")
+
+    def _names(self):
+        return [n.strip() for n in self.species.split(",") if n.strip()]
+
+    def check_parameters(self):
+        problems = oil_problems(self)
+        names = self._names()
+        if not 1 <= len(names) <= N_SPECIES:
+            problems.append(f"species = {self.species!r} names {len(names)} species; valid: 1 to "
+                            f"{N_SPECIES}")
+        x = np.array([getattr(self, f"x{k}") for k in range(1, N_SPECIES + 1)])
+        if any(x[len(names):] > 0):
+            problems.append(f"x{len(names) + 1}..x{N_SPECIES} must be 0: only {len(names)} species named")
+        if abs(x[:len(names)].sum() - 1.0) > 1e-6:
+            problems.append(f"mole fractions x1..x{len(names)} sum to {x[:len(names)].sum():.6g}; "
+                            f"valid: 1 (within 1e-6)")
+        for n in names:
+            try:
+                lv.species_from_library(n)
+            except ValueError as err:
+                problems.append(f"species: {err}")
+        return problems
+
+    def setup(self):
+        names = self._names()
+        self.species_data = [lv.species_from_library(n) for n in names]
+        x = np.array([getattr(self, f"x{k}") for k in range(1, len(names) + 1)])
+        M = np.array([s.M for s in self.species_data])
+        oil = make_oil(self)
+        rho = float(oil_props.density(oil, 0.5 * (self.T_liner_top + self.T_liner_bottom)))
+        self.fresh = rho * x * M / (x * M).sum()  # [kg/m^3] of each species
+        self.liner = lv.make_liner(self.stroke, self.z_ocr, self.T_liner_top, self.T_liner_bottom,
+                                   math.pi * self.bore, n_z=int(self.n_nodes))
+        self.state = lv.initial_vapor_state(self.liner, len(names))
+        self._x, self._t, self._phi = self.x_p, 0.0, self.phi_gap1
+        self._cycle = (0.0, 0.0, 0.0)  # start time, evaporated at start, last cycle mean
+        self._rates = np.zeros((2, len(names)))
+
+    def step(self, t, h):
+        h_in = np.array([getattr(self, f"h_liner{k}") for k in range(1, N_LINER_IN + 1)])
+        z_in = (np.arange(N_LINER_IN) + 0.5) * self.stroke / N_LINER_IN
+        h_below = np.interp(self.liner.z, z_in, h_in)
+        phi = self._phi + math.degrees(self.ring_speed * h)
+        new = lv.vapor_step(self.liner, self.state, self.species_data, self.fresh, h_below,
+                            self.h_vortex, self._x, self.x_p, self.z_ocr, phi, self.vortex_width,
+                            self.h_gas, self.p_cyl, h)
+        if not np.all(np.isfinite(new.evap_below)):
+            raise FmiError(f"evaporation became non-finite at p_cyl = {self.p_cyl:g} Pa")
+        self._rates = np.array([new.evap_below - self.state.evap_below,
+                                new.evap_dry - self.state.evap_dry]) / h
+        self.state, self._x, self._phi, self._t = new, self.x_p, phi, t + h
+        start, m0, last = self._cycle
+        period = 4.0 * math.pi / self.omega
+        m = float((new.evap_below + new.evap_dry).sum())
+        if self._t - start >= period * (1.0 - 1e-9):
+            self._cycle = (self._t, m, (m - m0) / (self._t - start))
+
+    def compute_outputs(self):
+        st = self.state
+        below, dry = self._rates.sum(axis=1)
+        self.mdot_vap_below, self.mdot_vap_dry = float(below), float(dry)
+        self.mdot_vap = float(below + dry)
+        per = self._rates.sum(axis=0)
+        for k in range(1, N_SPECIES + 1):
+            setattr(self, f"mdot_vap{k}", float(per[k - 1]) if k <= per.size else 0.0)
+        self.mdot_vap_cycle = float(self._cycle[2])
+        evap = st.evap_below + st.evap_dry
+        film = lv.film_mass(self.liner, st)
+        self.m_vap, self.m_film = float(evap.sum()), float(film.sum())
+        self.m_balance = float((film + evap + st.taken - st.laid).sum())
+        node = int(np.argmax(~self.liner.dry))  # first node below the dry region
+        m = st.below[node]
+        y = m / m.sum() if m.sum() > 0 else np.zeros_like(m)
+        for k in range(1, N_SPECIES + 1):
+            setattr(self, f"y_ocr{k}", float(y[k - 1]) if k <= y.size else 0.0)

@@ -1,0 +1,245 @@
+"""Multi-species evaporation of the oil film from the exposed liner (seed 000 §3.5, Eq. 18-24).
+
+Per species i and unit area, seed 000 Eq. 22, mdot_i = g_i eps_i, with
+
+* the mass transfer conductance of the Chilton-Colburn analogy (Eq. 19-20),
+  g_i = (h / c_p) (rho c_p D_i / k)^(2/3), h from Woschni (Eq. 18) and rho, c_p, k of the
+  cylinder gas (air) at the interface temperature (seed 000 writes c_p,i; the analogy
+  uses the carrier gas's heat capacity, which is what is used here);
+* the diffusion coefficient of Eq. 21 (Fuller's form in SI),
+  D_i = 0.01 T^1.75 (1/M_i + 1/M_air)^0.5 / (p (v_i^(1/3) + v_air^(1/3))^2), M in g/mol;
+* the interface mass fraction of Raoult's law (Eq. 23), eps_i = chi_i p_s,i M_i / (p M_air),
+  chi_i the mole fraction of species i in the film, and the Antoine equation (Eq. 24),
+  p_s,i = 133.3 10^(A_i - B_i / (C_i + T_int)) [Pa], T_int = the local liner temperature.
+
+Species data come from the `chemicals` library (molar mass, formula, critical point and
+acentric factor); the Antoine coefficients are fitted to its Lee-Kesler vapour pressure
+over 350-700 K, diffusion volumes from the formula with Fuller's atomic increments
+(C 15.9, H 2.31; air 19.7; Fuller, Schettler & Giddings 1966).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import curve_fit
+
+M_AIR = 28.96  # [g/mol]
+V_AIR = 19.7  # Fuller diffusion volume of air [-]
+_FULLER = {"C": 15.9, "H": 2.31, "O": 6.11, "N": 4.54, "S": 22.9}
+
+
+@dataclass(frozen=True)
+class Species:
+    """One oil pseudo-species: name, molar mass M [g/mol], Antoine A, B [K], C [K] (mmHg
+    form of Eq. 24 with T in K), Fuller diffusion volume v [-]."""
+
+    name: str
+    M: float
+    A: float
+    B: float
+    C: float
+    v: float
+
+    def p_sat(self, T):
+        """Saturation pressure, seed 000 Eq. 24 [Pa] (T [K])."""
+        return 133.3 * 10.0 ** (self.A - self.B / (self.C + T))
+
+
+def species_from_library(name: str) -> Species:
+    """Species data from `chemicals`; raises ValueError for a name it does not know."""
+    from chemicals import acentric, critical, identifiers, phase_change, vapor_pressure
+    from chemicals.elements import simple_formula_parser
+
+    try:
+        meta = identifiers.search_chemical(name)
+    except Exception as err:  # chemicals raises a bare Exception for unknown names
+        raise ValueError(f"species {name!r} is not known to the chemicals library") from err
+    cas = meta.CASs
+    Tc, Pc, omega = critical.Tc(cas), critical.Pc(cas), acentric.omega(cas)
+    if not (Tc and Pc and omega):
+        raise ValueError(f"species {name!r}: the chemicals library has no critical data")
+    T = np.linspace(350.0, min(700.0, 0.95 * Tc), 40)
+    log_p = np.log10(np.array([vapor_pressure.Lee_Kesler(t, Tc, Pc, omega) for t in T]) / 133.3)
+    (A, B, C), _ = curve_fit(lambda t, a, b, c: a - b / (c + t), T, log_p, p0=(7.0, 2500.0, -80.0),
+                             maxfev=20000)
+    Tb = phase_change.Tb(cas)
+    if Tb and not 0.5 < vapor_pressure.Lee_Kesler(Tb, Tc, Pc, omega) / 101325.0 < 2.0:
+        raise ValueError(f"species {name!r}: the library's critical data and acentric factor "
+                         f"(omega = {omega:g}) miss its normal boiling point {Tb:g} K by more "
+                         f"than a factor 2; choose another species")
+    atoms = simple_formula_parser(meta.formula)
+    v = sum(_FULLER[el] * n for el, n in atoms.items())
+    return Species(name, float(meta.MW), float(A), float(B), float(C), float(v))
+
+
+def air_properties(T, p):
+    """Density [kg/m^3], c_p [J/(kg K)] and conductivity [W/(m K)] of air at T [K], p [Pa].
+
+    Ideal gas; c_p (quadratic) and k (power law) fitted to the air tables of Incropera &
+    DeWitt, within 3 % (c_p) and 4 % (k) over 300-1200 K.
+    """
+    rho = p / (287.05 * T)
+    cp = 1007.0 + 0.1131 * (T - 300.0) + 1.119e-4 * (T - 300.0) ** 2
+    k = 0.0263 * (T / 300.0) ** 0.8
+    return rho, cp, k
+
+
+def diffusion_coefficient(sp: Species, T, p):
+    """Seed 000 Eq. 21 [m^2/s] (T [K], p [Pa])."""
+    return (0.01 * T ** 1.75 * math.sqrt(1.0 / sp.M + 1.0 / M_AIR)
+            / (p * (sp.v ** (1.0 / 3.0) + V_AIR ** (1.0 / 3.0)) ** 2))
+
+
+def evaporation_flux(species, chi, h_gas, T_int, p_gas):
+    """Evaporated mass per area and time of each species, seed 000 Eq. 19-24.
+
+    Parameters
+    ----------
+    species : sequence of Species
+    chi : ndarray (..., n_species)
+        Mole fractions in the film [-] (rows may be all zero: dry).
+    h_gas : float
+        Woschni heat transfer coefficient, seed 000 Eq. 18 [W/(m^2 K)].
+    T_int : ndarray (...)
+        Interface (liner) temperature [K].
+    p_gas : float
+        Cylinder pressure [Pa].
+
+    Returns
+    -------
+    ndarray (..., n_species)
+        Mass flux [kg/(m^2 s)].
+    """
+    T = np.asarray(T_int, dtype=float)[..., None]
+    rho, cp, k = air_properties(T, p_gas)
+    out = np.empty(np.broadcast_shapes(np.shape(chi), T.shape))
+    for i, sp in enumerate(species):
+        D = diffusion_coefficient(sp, T[..., 0], p_gas)
+        g = h_gas / cp[..., 0] * (rho[..., 0] * cp[..., 0] * D / k[..., 0]) ** (2.0 / 3.0)
+        eps = chi[..., i] * sp.p_sat(T[..., 0]) * sp.M / (p_gas * M_AIR)
+        out[..., i] = g * eps
+    return out
+
+
+def mole_fractions(species, mass):
+    """Mole fractions from species masses per area (..., n_species); zero where dry."""
+    M = np.array([s.M for s in species])
+    n = mass / M
+    total = n.sum(axis=-1, keepdims=True)
+    return np.divide(n, total, out=np.zeros_like(n), where=total > 0)
+
+
+def evaporate(species, mass, h_gas, T_int, p_gas, dt, exposed):
+    """Remove one step of evaporation from the exposed film; never more than is there.
+
+    mass: (..., n_species) [kg/m^2]; exposed: boolean (...). Returns (new mass, removed).
+    """
+    flux = evaporation_flux(species, mole_fractions(species, mass), h_gas, T_int, p_gas)
+    removed = np.where(exposed[..., None], np.minimum(flux * dt, mass), 0.0)
+    return mass - removed, removed
+
+
+@dataclass(frozen=True)
+class VaporLiner:
+    """Liner nodes for evaporation (seed 000 Fig. 13-14).
+
+    z [m] node centres down from the top ring's TDC position; T [K] their temperatures;
+    dry: nodes above the oil control ring's TDC position (no supply from it); n_phi
+    circumferential sectors of the dry region (the top ring's gap vortex moves around).
+    """
+
+    z: np.ndarray
+    T: np.ndarray
+    dry: np.ndarray
+    n_phi: int
+    circumference: float
+
+    @property
+    def dz(self) -> float:
+        return float(self.z[1] - self.z[0])
+
+
+@dataclass
+class VaporState:
+    """Species masses per area: below (n_z, n_s) uniform around the bore, dry
+    (n_phi, n_z, n_s); accounts per species [kg]: laid by the rings, taken back by them,
+    evaporated below and in the dry region."""
+
+    below: np.ndarray
+    dry: np.ndarray
+    laid: np.ndarray
+    taken: np.ndarray
+    evap_below: np.ndarray
+    evap_dry: np.ndarray
+
+
+def make_liner(stroke, z_ocr_tdc, T_top, T_bottom, circumference, n_z=80, n_phi=72) -> VaporLiner:
+    """Nodes over the stroke, linear temperature from T_top (z = 0) to T_bottom (z = stroke)."""
+    z = (np.arange(n_z) + 0.5) * stroke / n_z
+    return VaporLiner(z=z, T=T_top + (T_bottom - T_top) * z / stroke, dry=z < z_ocr_tdc,
+                      n_phi=n_phi, circumference=circumference)
+
+
+def initial_vapor_state(liner: VaporLiner, n_species: int) -> VaporState:
+    z = np.zeros(n_species)
+    return VaporState(np.zeros((liner.z.size, n_species)),
+                      np.zeros((liner.n_phi, liner.z.size, n_species)), z.copy(), z.copy(),
+                      z.copy(), z.copy())
+
+
+def vapor_step(liner: VaporLiner, state: VaporState, species, fresh, h_below, h_dry, x_prev, x_now,
+               z_ocr, phi_vortex, vortex_width, h_gas, p_gas, dt) -> VaporState:
+    """One step: the rings lay fresh oil where they pass, the exposed film evaporates.
+
+    Parameters
+    ----------
+    fresh : ndarray (n_s,)
+        Mass per volume of each species in fresh oil [kg/m^3] (density x mass fraction).
+    h_below : ndarray (n_z,)
+        Film the oil control ring leaves at each node [m] (RingLinerLubrication).
+    h_dry : float
+        Film a flooded top ring leaves in its gap vortex [m] (seed 000 §3.5).
+    x_prev, x_now : float
+        Piston positions at the start and end of the step [m]; the top ring is at z = x_p.
+    z_ocr : float
+        Oil control ring position below the top ring [m].
+    phi_vortex : float
+        Centre of the vortex sector (top ring gap position) [deg]; vortex_width [deg].
+    h_gas, p_gas
+        Woschni coefficient [W/(m^2 K)] and cylinder pressure [Pa].
+    """
+    lo, hi = min(x_prev, x_now), max(x_prev, x_now)
+    below, dry = state.below.copy(), state.dry.copy()
+    laid, taken = state.laid.copy(), state.taken.copy()
+    area_z = liner.circumference * liner.dz
+    # the oil control ring passes [lo + z_ocr, hi + z_ocr]: fresh film below the dry region
+    swept = (liner.z >= lo + z_ocr) & (liner.z < hi + z_ocr) & ~liner.dry
+    if swept.any():
+        new = h_below[swept, None] * fresh[None, :]
+        taken += below[swept].sum(axis=0) * area_z
+        laid += new.sum(axis=0) * area_z
+        below[swept] = new
+    # the top ring passes [lo, hi]: in the dry region it leaves oil only in its gap vortex
+    swept_dry = (liner.z >= lo) & (liner.z < hi) & liner.dry
+    if swept_dry.any() and h_dry > 0.0:
+        phi = (np.arange(liner.n_phi) + 0.5) * 360.0 / liner.n_phi
+        in_vortex = np.abs((phi - phi_vortex + 180.0) % 360.0 - 180.0) <= 0.5 * vortex_width
+        cells = in_vortex[:, None] & swept_dry[None, :]
+        sector_area = area_z / liner.n_phi
+        taken += dry[cells].sum(axis=0) * sector_area
+        dry[cells] = h_dry * fresh
+        laid += cells.sum() * h_dry * fresh * sector_area
+    exposed = liner.z < x_now  # above the top ring: open to the cylinder gas
+    below, out_b = evaporate(species, below, h_gas, liner.T, p_gas, dt, exposed & ~liner.dry)
+    dry, out_d = evaporate(species, dry, h_gas, liner.T[None, :], p_gas, dt,
+                           np.broadcast_to(exposed & liner.dry, dry.shape[:2]))
+    return VaporState(below, dry, laid, taken, state.evap_below + out_b.sum(axis=0) * area_z,
+                      state.evap_dry + out_d.sum(axis=(0, 1)) * area_z / liner.n_phi)
+
+
+def film_mass(liner: VaporLiner, state: VaporState) -> np.ndarray:
+    """Oil on the liner per species [kg]."""
+    area_z = liner.circumference * liner.dz
+    return state.below.sum(axis=0) * area_z + state.dry.sum(axis=(0, 1)) * area_z / liner.n_phi
