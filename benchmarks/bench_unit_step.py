@@ -50,6 +50,9 @@ DRIVERS = {
                      "mdot_gap1": lambda i: land_gap_flow(i),
                      "mdot_supply": lambda i: 2e-6,
                      "a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2]},
+    "LinerVaporization": {"p_cyl": lambda i: TABLE.state(theta(i))[0],
+                          "h_gas": lambda i: 900.0,
+                          "x_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[0]},
     "RingDynamics": {"p_above1": lambda i: TABLE.state(theta(i))[0],
                      "p_behind1": lambda i: TABLE.state(theta(i))[0],
                      "a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2]},
@@ -106,6 +109,8 @@ def physics_run(name):
         return lubrication_physics_run()
     if name == "OilTransport":
         return land_oil_physics_run()
+    if name == "LinerVaporization":
+        return vapor_physics_run()
     slave = initialized("GasNetwork")
     net, t_land = slave.net, slave._t_land()
     st = [slave.state, TABLE.state(0.0)[0]]
@@ -200,6 +205,25 @@ def land_oil_physics_run():
                                              slave.oil, 460.0, a, 2e-6, x(240.0), x(0.0), x(120.0),
                                              0.45e-3, 1.0)
             st[0] = land_oil.step(slave.land, st[0], drive, H)
+    return run
+
+
+def vapor_physics_run():
+    """The liner evaporation step with the unit's defaults, called directly."""
+    from ringfmu.physics import liner_vapor as lv
+
+    slave = initialized("LinerVaporization")
+    st = [slave.state, 0.0]
+    clock = [0]
+    h_below = np.full(slave.liner.z.size, 5e-6)
+
+    def run(n):
+        for _ in range(n):
+            i = clock[0] = clock[0] + 1
+            x = k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[0]
+            st[0] = lv.vapor_step(slave.liner, st[0], slave.species_data, slave.fresh, h_below, 1e-6,
+                                  st[1], x, 0.018, 0.0, 12.0, 900.0, TABLE.state(theta(i))[0], H)
+            st[1] = x
     return run
 
 

@@ -83,6 +83,25 @@ def _land_flows():
         "time", "mdot_gap1", "mdot_gap2", "p_crown", "p_land2", "a_p", "mdot_supply")])
 
 
+def _cylinder_gas():
+    """Two cycles at 1 deg: the diesel cylinder pressure, its Woschni coefficient (C1 = 6.18
+    in gas exchange, 2.28 closed, motored velocity) and the piston position."""
+    from ringfmu.physics import kinematics as k
+    from ringfmu.physics import woschni
+
+    cyl = _cylinder_pressure()
+    theta = np.arange(0.0, 1441.0)
+    geom = k.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
+    omega = 2000 * np.pi / 30
+    x = k.piston_motion(geom, np.radians(theta), omega)[0]
+    closed = ((theta % 720.0) > 210.0) & ((theta % 720.0) < 490.0)
+    c_m = 2 * 0.1049 * omega / (2 * np.pi)
+    w = np.where(closed, woschni.C1_CLOSED, woschni.C1_GAS_EXCHANGE) * c_m
+    h = woschni.heat_transfer_coefficient(0.0954, cyl["p_cyl"], cyl["T_cyl"], w)
+    return np.array(list(zip(cyl["time"], cyl["p_cyl"], h, x)),
+                    dtype=[("time", float), ("p_cyl", float), ("h_gas", float), ("x_p", float)])
+
+
 #: unit -> keyword arguments of simulate_fmu
 CASES = {
     "CrankKinematics": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720),
@@ -93,6 +112,8 @@ CASES = {
                          start_values={"dist_amp2": 12e-6, "dist_amp4": 2e-6}),
     "RingLinerLubrication": dict(stop_time=CYCLE_S / 2, output_interval=CYCLE_S / 720,
                                  input=_lubrication_loads(), start_values={"n_nodes": 300}),
+    "LinerVaporization": dict(stop_time=2 * CYCLE_S, output_interval=CYCLE_S / 720,
+                              input=_cylinder_gas(), start_values={"n_nodes": 60}),
     "OilTransport": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_land_flows(),
                          start_values={"phi_gap1": 0.0, "phi_gap2": 120.0, "phi_supply": 5.0}),
 }

@@ -254,3 +254,37 @@ def test_negative_oil_supply_is_refused_naming_the_range(land):
     land.initialize()
     assert _error_status(lambda: land.set(mdot_supply=-1e-6)) == 3
     assert any("mdot_supply = -1e-06 kg/s is outside the valid range" in m for m in land.errors())
+
+
+@pytest.fixture
+def vapor(unit):
+    return unit("LinerVaporization")
+
+
+def test_mole_fractions_not_summing_to_one_fail_initialization(vapor):
+    _initialization_fails(vapor, "mole fractions x1..x6 sum to 1.1", x1=0.12)
+
+
+def test_unknown_species_fails_initialization_naming_it(vapor):
+    _initialization_fails(vapor, "'unobtainium' is not known", species="docosane, unobtainium",
+                          x1=0.5, x2=0.5, x3=0.0, x4=0.0, x5=0.0, x6=0.0)
+
+
+@pytest.mark.parametrize("values, text", [
+    (dict(h_liner3=-1e-6), "h_liner3 = -1e-06 m is outside the valid range"),
+    (dict(T_liner_top=-10.0), "T_liner_top = -10 K is outside the valid range"),
+])
+def test_negative_film_or_temperature_is_refused(vapor, values, text):
+    assert _error_status(lambda: vapor.set(**values)) == 3
+    assert any(text in m for m in vapor.errors()), vapor.errors()
+
+
+def test_refused_input_keeps_what_was_evaporated(vapor):
+    vapor.initialize(p_cyl=2e5, h_gas=900.0)
+    for k in range(40):
+        vapor.set(x_p=0.05 * math.sin(math.pi * k / 80.0) ** 2)
+        vapor.fmu.doStep(k * 1e-4, 1e-4)
+    before = vapor.get("m_vap")
+    assert _error_status(lambda: vapor.set(p_cyl=-5.0)) == 3
+    vapor.fmu.doStep(40e-4, 1e-4)
+    assert vapor.get("m_vap") > before > 0.0

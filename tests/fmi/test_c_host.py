@@ -40,10 +40,11 @@ def _run(host_exe, fmu, workdir, steps, h, var, cycles=1):
 @pytest.mark.parametrize("name, var", [("CrankKinematics", "theta"), ("EngineCycle", "imep"),
                                        ("GasNetwork", "p_land2"), ("RingDynamics", "F_radial1"),
                                        ("RingLinerLubrication", "m_balance"),
-                                       ("OilTransport", "m_oil_land2")])
+                                       ("OilTransport", "m_oil_land2"),
+                                       ("LinerVaporization", "m_vap")])
 def test_plain_c_host_loads_steps_and_frees_every_unit(host_exe, fmu_dir, tmp_path, name, var):
     assert set(UNITS) == {"CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics",
-                          "RingLinerLubrication", "OilTransport"}
+                          "RingLinerLubrication", "OilTransport", "LinerVaporization"}
     proc = _run(host_exe, fmu_dir / f"{name}.fmu", tmp_path, 120, 1.0 / 12000.0, var, cycles=3)
     assert proc.returncode == 0, proc.stderr
     value = float(proc.stdout)
@@ -56,7 +57,7 @@ def test_plain_c_host_loads_steps_and_frees_every_unit(host_exe, fmu_dir, tmp_pa
     elif name == "RingLinerLubrication":  # the piston does not move: the initial liner oil
         assert value == pytest.approx(866.0 * 1e-6 * 0.0954 * math.pi * (
             0.0181 + 1.05 * 0.1049 + 2e-3 - 1e-4), rel=0.01)
-    elif name == "OilTransport":  # no oil supplied, none on the land at the start
+    elif name in ("OilTransport", "LinerVaporization"):  # no oil yet / the piston stays at TDC
         assert value == 0.0
     else:
         assert math.isfinite(value) and 10e5 < value < 40e5

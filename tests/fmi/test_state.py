@@ -17,6 +17,9 @@ def _drive(host, name, k):
         host.set(p_cyl=1e5 + 60e5 * math.exp(-((k - 35) / 8.0) ** 2))
     elif name == "RingLinerLubrication":  # the piston moves down from TDC and back up
         host.set(x_p=0.01 * math.sin(math.pi * k / 60.0) ** 2 + 1e-6)
+    elif name == "LinerVaporization":  # the piston goes down and the liner is exposed
+        host.set(x_p=0.05 * math.sin(math.pi * k / 60.0) ** 2, p_cyl=2e5, h_gas=900.0,
+                 ring_speed=50.0)
     elif name == "OilTransport":  # oil supplied, gas down the gap, then back up
         host.set(mdot_gap1=2e-4 if k < 40 else -1e-4, p_crown=30e5 if k < 40 else 4e5, p_land2=5e5,
                  mdot_gap2=5e-5, a_p=3000.0 * math.cos(k / 10.0), mdot_supply=1e-5, phi_supply=5.0)

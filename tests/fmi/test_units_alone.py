@@ -45,3 +45,16 @@ def test_oil_transport_reference_conserves_the_oil_it_is_given():
     total = ref["m_oil_land2"] + ref["m_loc"] + ref["m_released"]
     np.testing.assert_allclose(total, ref["m_supplied"], rtol=1e-9, atol=1e-18)
     assert np.all(ref["h_max"] >= 0.0) and ref["predictor_active"].max() == 1.0
+
+
+def test_liner_vaporization_reference_conserves_oil_and_evaporates_in_the_open():
+    ref = read_reference("LinerVaporization")
+    assert np.abs(ref["m_balance"]).max() < 1e-12 * ref["m_film"].max()
+    assert np.all(np.diff(ref["m_vap"]) >= 0.0)
+    species = sum(ref[f"mdot_vap{k}"] for k in range(1, 7))
+    np.testing.assert_allclose(species, ref["mdot_vap"], rtol=1e-9, atol=1e-20)
+    # the lightest species is depleted first: at the oil ring TDC its share falls below fresh oil's
+    fresh_mass_share = 0.02 * 310.6 / np.dot([0.02, 0.08, 0.25, 0.30, 0.25, 0.10],
+                                             [310.6, 338.65, 366.71, 394.76, 450.87, 506.97])
+    y = ref["y_ocr1"][1:]
+    assert y.max() <= fresh_mass_share * (1 + 1e-4) and y.min() < fresh_mass_share * (1 - 2e-3)

@@ -19,7 +19,7 @@ from ..fmi.si_units import to_si
 ENGINE_ALIASES = {"speed": ("speed", "omega")}
 #: the units a scenario runs unless its [system] units says otherwise, in coupling order
 DEFAULT_SYSTEM = ("CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics",
-                  "RingLinerLubrication", "OilTransport")
+                  "RingLinerLubrication", "OilTransport", "LinerVaporization")
 #: the coupling of the present units: (source unit, output, target unit, input)
 CONNECTIONS = (
     ("CrankKinematics", "theta", "EngineCycle", "theta"),
@@ -45,6 +45,11 @@ CONNECTIONS = (
     ("CrankKinematics", "a_p", "OilTransport", "a_p"),
     ("RingDynamics", "lift2", "OilTransport", "lift2"),
     ("RingLinerLubrication", "mdot_to_land2", "OilTransport", "mdot_supply"),
+    # evaporation from the exposed liner: the cylinder gas, the film the rings leave
+    ("EngineCycle", "p_cyl", "LinerVaporization", "p_cyl"),
+    ("EngineCycle", "h_gas", "LinerVaporization", "h_gas"),
+    ("CrankKinematics", "x_p", "LinerVaporization", "x_p"),
+    *((("RingLinerLubrication", f"h_liner{k}", "LinerVaporization", f"h_liner{k}") for k in range(1, 9))),
 )
 
 
