@@ -5,12 +5,21 @@ import argparse
 import sys
 from pathlib import Path
 
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+DEFAULT = SCENARIOS / "isuzu_4jj1_2000rpm.toml"
+
 
 def _build(args):
     from .fmi.build import build
+    from .master import scenario, ssp
 
-    for path in build(args.dest):
+    paths = {p.stem: p for p in build(args.dest)}
+    for path in paths.values():
         print(path)
+    scenarios = [scenario.load(f) for f in sorted(SCENARIOS.glob("*.toml"), key=lambda f: f != DEFAULT)]
+    order = [u for u in scenario.DEFAULT_SYSTEM if u in paths] + [u for u in paths if u not in scenario.DEFAULT_SYSTEM]
+    print(ssp.write_ssp(Path(args.dest) / "RingPack.ssp", {u: paths[u] for u in order},
+                        scenario.CONNECTIONS, scenarios))
     return 0
 
 

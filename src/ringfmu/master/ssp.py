@@ -1,0 +1,149 @@
+"""The ring pack as an SSP 1.0 system (`RingPack.ssp`) that other tools can load.
+
+The archive holds ``SystemStructure.ssd`` (every unit a component with all its
+parameters, inputs and outputs declared as connectors, every connection, the units, a
+default experiment) and ``resources/``: the FMUs and one parameter set (``.ssv``) per
+component and scenario, bound at the component (names without prefix), the flat form
+libcosim and fmpy read.  Written with lxml; validated against the SSP 1.0 schemas that
+fmpy ships.
+"""
+from __future__ import annotations
+
+import zipfile
+from pathlib import Path
+
+from lxml import etree
+
+from ..fmi.catalog import UNITS as CATALOG
+from ..fmi.si_units import UNITS as SI
+
+SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
+SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
+SSV = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+_TYPES = {float: "Real", int: "Integer", bool: "Boolean", str: "String"}
+_KIND = {"parameter": "parameter", "input": "input", "output": "output"}
+
+
+def _typed(parent, ns, var, value=None):
+    el = etree.SubElement(parent, f"{{{ns}}}{_TYPES[var.type]}")
+    if value is not None:
+        el.set("value", str(value).lower() if var.type is bool else repr(value) if var.type is float
+               else str(value))
+    if var.type is float and var.unit:
+        el.set("unit", var.unit)
+    return el
+
+
+def _units(parent, names):
+    units = etree.SubElement(parent, f"{{{SSD}}}Units")
+    for name in sorted(names):
+        u = SI[name]
+        el = etree.SubElement(units, f"{{{SSC}}}Unit", name=name)
+        base = {k: str(v) for k, v in u.base.items()}
+        if u.factor != 1.0:
+            base["factor"] = repr(u.factor)
+        if u.offset != 0.0:
+            base["offset"] = repr(u.offset)
+        etree.SubElement(el, f"{{{SSC}}}BaseUnit", base)
+
+
+def parameter_set(unit: str, values: dict, name: str) -> bytes:
+    """An .ssv ParameterSet with a unit's parameter values (SI)."""
+    spec = {v.name: v for v in CATALOG[unit].interface}
+    root = etree.Element(f"{{{SSV}}}ParameterSet", nsmap={"ssv": SSV, "ssc": SSC},
+                         version="1.0", name=f"{name}.{unit}")
+    params = etree.SubElement(root, f"{{{SSV}}}Parameters")
+    used = set()
+    for key, value in sorted(values.items()):
+        var = spec[key]
+        p = etree.SubElement(params, f"{{{SSV}}}Parameter", name=key)
+        _typed(p, SSV, var, value)
+        if var.type is float and var.unit:
+            used.add(var.unit)
+    if used:
+        units = etree.SubElement(root, f"{{{SSV}}}Units")
+        for u in sorted(used):
+            el = etree.SubElement(units, f"{{{SSC}}}Unit", name=u)
+            etree.SubElement(el, f"{{{SSC}}}BaseUnit", {k: str(v) for k, v in SI[u].base.items()})
+    return etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
+
+
+def system_description(units, connections, parameter_sets: dict, stop_time: float, name="RingPack"):
+    """SystemStructure.ssd (bytes) for the units in order, their connections and .ssv files."""
+    root = etree.Element(f"{{{SSD}}}SystemStructureDescription", nsmap={"ssd": SSD, "ssc": SSC},
+                         version="1.0", name=name)
+    system = etree.SubElement(root, f"{{{SSD}}}System", name=name)
+    elements = etree.SubElement(system, f"{{{SSD}}}Elements")
+    used = set()
+    for unit in units:
+        comp = etree.SubElement(elements, f"{{{SSD}}}Component", name=unit,
+                                type="application/x-fmu-sharedlibrary", source=f"resources/{unit}.fmu")
+        conns = etree.SubElement(comp, f"{{{SSD}}}Connectors")
+        for var in CATALOG[unit].interface:
+            c = etree.SubElement(conns, f"{{{SSD}}}Connector", name=var.name, kind=_KIND[var.causality])
+            _typed(c, SSC, var)
+            if var.type is float and var.unit:
+                used.add(var.unit)
+        if unit in parameter_sets:
+            binds = etree.SubElement(comp, f"{{{SSD}}}ParameterBindings")
+            etree.SubElement(binds, f"{{{SSD}}}ParameterBinding", source=parameter_sets[unit])
+    links = etree.SubElement(system, f"{{{SSD}}}Connections")
+    for src, out, dst, inp in connections:
+        if src in units and dst in units:
+            etree.SubElement(links, f"{{{SSD}}}Connection", startElement=src, startConnector=out,
+                             endElement=dst, endConnector=inp)
+    _units(root, used)
+    etree.SubElement(root, f"{{{SSD}}}DefaultExperiment", startTime="0.0", stopTime=repr(stop_time))
+    return etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
+
+
+def write_ssp(path, fmu_paths: dict, connections, scenarios=(), stop_time=0.12) -> Path:
+    """Write the .ssp archive; the first scenario's parameter sets are the bound ones.
+
+    Parameters
+    ----------
+    fmu_paths : dict
+        unit name -> built FMU, in coupling order.
+    connections : iterable of (source unit, output, target unit, input)
+    scenarios : sequence of master.scenario.Scenario
+        Their parameter values go to resources/<scenario>/<unit>.ssv.
+    stop_time : float
+        DefaultExperiment stop time [s].
+    """
+    path = Path(path)
+    units = list(fmu_paths)
+    files, bound = {}, {}
+    for k, sc in enumerate(scenarios):
+        for unit in units:
+            spec = {v.name: v for v in CATALOG[unit].interface}
+            values = {n: v for n, v in sc.start_values.get(unit, {}).items()
+                      if spec[n].causality == "parameter"}
+            ref = f"resources/{sc.path.stem}/{unit}.ssv"
+            files[ref] = parameter_set(unit, values, sc.path.stem)
+            if k == 0:
+                bound[unit] = ref
+    ssd = system_description(units, connections, bound, stop_time)
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+        z.writestr("SystemStructure.ssd", ssd)
+        for unit, fmu in fmu_paths.items():
+            z.write(fmu, f"resources/{unit}.fmu")
+        for ref, data in files.items():
+            z.writestr(ref, data)
+    return path
+
+
+def validate(path) -> list[str]:
+    """Problems of an .ssp against the SSP 1.0 schemas fmpy ships (empty: valid)."""
+    import fmpy
+
+    schema_dir = Path(fmpy.__file__).parent / "ssp" / "schema"
+    problems = []
+    with zipfile.ZipFile(path) as z:
+        checks = [("SystemStructure.ssd", "SystemStructureDescription.xsd")]
+        checks += [(n, "SystemStructureParameterValues.xsd") for n in z.namelist() if n.endswith(".ssv")]
+        for member, xsd in checks:
+            schema = etree.XMLSchema(etree.parse(str(schema_dir / xsd)))
+            doc = etree.fromstring(z.read(member))
+            if not schema.validate(doc):
+                problems += [f"{member}: {e.message}" for e in schema.error_log]
+    return problems

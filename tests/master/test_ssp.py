@@ -1,0 +1,34 @@
+"""RingPack.ssp: a valid SSP 1.0 system that fmpy reads with every unit and connection."""
+import zipfile
+
+import pytest
+from fmpy.ssp.ssd import read_ssd
+from lxml import etree
+
+from ringfmu.cli import main
+from ringfmu.master import scenario, ssp
+
+
+def test_build_writes_a_valid_ssp_with_every_unit_connection_and_parameter(fmu_dir, tmp_path):
+    sc = scenario.load(scenario.Path(__file__).resolve().parents[2] / "scenarios" / "isuzu_4jj1_2000rpm.toml")
+    fmus = {u: fmu_dir / f"{u}.fmu" for u in sc.units}
+    path = ssp.write_ssp(tmp_path / "RingPack.ssp", fmus, sc.connections, [sc])
+    assert ssp.validate(path) == []
+    system = read_ssd(str(path), validate=True).system
+    assert [e.name for e in system.elements] == list(sc.units)
+    assert len(system.connections) == len(sc.connections)
+    with zipfile.ZipFile(path) as z:
+        ssv = etree.fromstring(z.read("resources/isuzu_4jj1_2000rpm/CrankKinematics.ssv"))
+    values = {p.get("name"): float(p[0].get("value")) for p in ssv.iter("{*}Parameter")}
+    assert values["bore"] == pytest.approx(0.0954) and values["rod_length"] == pytest.approx(0.173)
+
+
+def test_a_malformed_parameter_set_is_reported(fmu_dir, tmp_path):
+    """The check can fail: a ParameterSet without name and parameters breaks the schema."""
+    sc = scenario.load(scenario.Path(__file__).resolve().parents[2] / "scenarios" / "isuzu_4jj1_2000rpm.toml")
+    path = ssp.write_ssp(tmp_path / "bad.ssp", {"CrankKinematics": fmu_dir / "CrankKinematics.fmu"},
+                         [], [sc])
+    with zipfile.ZipFile(path, "a") as z:
+        z.writestr("resources/x.ssv", b"<ssv:ParameterSet xmlns:ssv='http://ssp-standard.org/SSP1/"
+                   b"SystemStructureParameterValues' version='1.0'/>")
+    assert ssp.validate(path)
