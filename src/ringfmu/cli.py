@@ -84,8 +84,8 @@ def main(argv=None) -> int:
                        "predictor's weights (seeded)")
     p.add_argument("--out", default=str(Path(__file__).resolve().parents[2] / "models"),
                    help="folder of the weights and model card (default: models/)")
-    p.add_argument("--n-train", type=int, default=320)
-    p.add_argument("--n-test", type=int, default=40)
+    p.add_argument("--n-train", type=int, default=800)
+    p.add_argument("--n-test", type=int, default=60)
     p.add_argument("--epochs", type=int, default=300)
     p.add_argument("--seed", type=int, default=2025)
     p.add_argument("--workers", type=int, default=2, help="processes solving the CFD cases")
