@@ -40,18 +40,27 @@ def _validate(args):
 
 
 def _simulate(args):
+    import numpy as np
+
     from .master import cosim, results, scenario
 
     sc = scenario.load(args.scenario)
     out = Path(args.out or Path("results") / sc.path.stem)
     out.mkdir(parents=True, exist_ok=True)
-    result = cosim.run(sc, fmu_dir=args.dest, cycles=args.cycles, progress=not args.quiet)
+    result = cosim.run(sc, fmu_dir=args.dest, cycles=args.cycles, progress=not args.quiet,
+                       save=args.save, resume=args.resume)
     csv_path = results.write_csv(result, out / "timeseries.csv")
+    crank = sc.start_values.get("CrankKinematics", {})
+    displacement = np.pi / 4 * crank.get("bore", 0.0954) ** 2 * crank.get("stroke", 0.1049)
+    table = results.cycle_table(result, displacement, sc.speed)
+    results.write_table(table, out / "cycles.csv")
+    for cycle, text in result["events"]:
+        print(f"  cycle {cycle}: {text}")
     png = results.plot_cycle(result, out / "cycle.png", title=sc.name)
     print(f"{sc.name}, last of {args.cycles or sc.cycles} cycles:")
     for line in results.summary(result):
         print("  " + line)
-    print(f"wrote {csv_path} and {png}")
+    print(f"wrote {csv_path}, {out / 'cycles.csv'} and {png}")
     return 0
 
 
@@ -79,6 +88,8 @@ def main(argv=None) -> int:
     p.add_argument("--cycles", type=int, default=None, help="engine cycles (default: scenario's)")
     p.add_argument("--out", default=None, help="results folder (default: results/<scenario>)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--save", default=None, help="write the run's state (FMU states + master) here")
+    p.add_argument("--resume", default=None, help="continue a run saved with --save")
     p.set_defaults(func=_simulate)
     p = sub.add_parser("train-flowfield", help="regenerate the land-CFD data and the flow-field "
                        "predictor's weights (seeded)")

@@ -2,12 +2,28 @@
 
 The master reaches the units only through FMI calls, so whatever it does a third-party
 co-simulation tool could do as well.  The communication step is a fixed crank angle.
+
+Multi-rate and periodic replay (the long-run settings of a scenario's ``[run]``):
+
+* *slow units* (``slow_units``, default the oil transport and the vaporization) step
+  every ``slow_step`` (a multiple of the step), with the mean of each coupled input over
+  their step (mean mass flows carry the right amounts);
+* ``replay = true``: when one cycle of what the fast units hand to the slow units
+  repeats the previous one within ``periodic_tol`` (relative to each signal's range),
+  the fast units stop and that cycle is replayed to the slow units; every
+  ``check_every`` cycles the fast units run one more cycle and replay goes on only if it
+  still repeats.  The switches are reported (``events``).
+
+A run can be saved (every unit's serialized FMU state plus the master's own state) and
+resumed; the resumed run equals the uninterrupted one.
 """
 from __future__ import annotations
 
+import pickle
 import shutil
 import tempfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 from fmpy import extract, read_model_description
@@ -27,6 +43,28 @@ class Unit:
     variables: dict  # name -> fmpy ScalarVariable
     outputs: list  # output names, in value-reference order
     out_vrs: list
+    time: float = 0.0  # the unit's own communication time (frozen during replay)
+
+
+@dataclass
+class MasterState:
+    """Everything the master keeps between steps (saved with the FMU states)."""
+
+    step: int = 0  # fast steps done
+    cycle: int = 0  # completed cycles
+    replaying: bool = False
+    latest: dict = field(default_factory=dict)  # (unit, output) -> value
+    slow_sum: dict = field(default_factory=dict)  # (unit, output) -> sum over the slow step
+    slow_n: int = 0
+    cycle_sum: dict = field(default_factory=dict)  # (unit, output) -> sum over the cycle
+    cycle_steps: int = 0
+    this_cycle: list = field(default_factory=list)  # fast snapshots of the stepped cycle
+    previous: list | None = None  # the cycle before (for the periodicity test)
+    reference: list | None = None  # the cycle being replayed
+    since_check: int = 0
+    rows: list = field(default_factory=list)  # per-cycle means of every output
+    events: list = field(default_factory=list)
+    traces: list = field(default_factory=list)  # (time, snapshot) of traced steps
 
 
 def _set(fmu: FMU2Slave, var, value):
@@ -50,72 +88,222 @@ def _open(name, path, workdir, start_values) -> Unit:
     return Unit(name, fmu, variables, [v.name for v in outs], [v.valueReference for v in outs])
 
 
-def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True):
+class Master:
+    """The units of a scenario, their coupling and the stepping rules."""
+
+    def __init__(self, scenario: Scenario, fmu_dir="fmus"):
+        self.sc = scenario
+        paths = ensure_built(fmu_dir, scenario.units)
+        self.workdir = tempfile.mkdtemp(prefix="ringfmu_run_")
+        self.units: list[Unit] = []
+        for name in scenario.units:
+            self.units.append(_open(name, str(paths[name]), self.workdir, scenario.start_values[name]))
+        by_name = {u.name: u for u in self.units}
+        self.links = [(by_name[s], so, by_name[d], by_name[d].variables[di].valueReference)
+                      for s, so, d, di in scenario.connections if s in by_name and d in by_name]
+        self.h = np.radians(scenario.step_deg) / scenario.speed
+        self.steps_per_cycle = int(round(720.0 / scenario.step_deg))
+        self.slow_every = max(1, int(round(scenario.slow_step_deg / scenario.step_deg)))
+        if self.steps_per_cycle % self.slow_every:
+            raise ValueError(f"slow_step = {scenario.slow_step_deg:g} deg must divide the cycle into "
+                             f"whole steps of {scenario.step_deg:g} deg")
+        self.slow = [u for u in self.units if u.name in scenario.slow_units]
+        self.fast = [u for u in self.units if u.name not in scenario.slow_units]
+        # the signals the fast units hand to the slow ones (replayed)
+        self.handover = sorted({(s.name, o) for s, o, d, _ in self.links if d in self.slow and s in self.fast})
+        self.state = MasterState()
+
+    # --- FMI plumbing -------------------------------------------------------------
+    def _read(self, unit):
+        for name, value in zip(unit.outputs, unit.fmu.getReal(unit.out_vrs)):
+            self.state.latest[(unit.name, name)] = value
+
+    def _push(self, unit, values):
+        # a unit later in the order has no value yet at initialization: the input keeps
+        # its start value until then
+        for src, out, dst, vr in self.links:
+            if dst is unit and (src.name, out) in values:
+                unit.fmu.setReal([vr], [values[(src.name, out)]])
+
+    def initialize(self):
+        for u in self.units:  # in coupling order: inputs from the units before
+            self._push(u, self.state.latest)
+            u.fmu.exitInitializationMode()
+            self._read(u)
+
+    def _step(self, unit, h):
+        unit.fmu.doStep(currentCommunicationPoint=unit.time, communicationStepSize=h)
+        unit.time += h
+        self._read(unit)
+
+    # --- one fast step ----------------------------------------------------------------
+    def advance(self):
+        st = self.state
+        k = st.step % self.steps_per_cycle
+        if st.replaying:
+            snapshot = st.reference[k]
+            st.latest.update({key: v for key, v in snapshot.items() if key[0] not in self._slow_names})
+        else:
+            for u in self.fast:  # Gauss-Seidel: each unit sees what the previous ones computed
+                self._push(u, st.latest)
+                self._step(u, self.h)
+            st.this_cycle.append({key: v for key, v in st.latest.items() if key[0] not in self._slow_names})
+        for key in self.handover:
+            st.slow_sum[key] = st.slow_sum.get(key, 0.0) + st.latest[key]
+        st.slow_n += 1
+        if st.slow_n == self.slow_every:
+            means = {key: v / st.slow_n for key, v in st.slow_sum.items()}
+            means.update({key: v for key, v in st.latest.items() if key not in means})
+            for u in self.slow:
+                self._push(u, means)
+                self._step(u, self.h * self.slow_every)
+            st.slow_sum, st.slow_n = {}, 0
+        for key, v in st.latest.items():
+            st.cycle_sum[key] = st.cycle_sum.get(key, 0.0) + v
+        st.cycle_steps += 1
+        st.step += 1
+        if st.step % self.steps_per_cycle == 0:
+            self._end_of_cycle()
+
+    @property
+    def _slow_names(self):
+        return {u.name for u in self.slow}
+
+    def _end_of_cycle(self):
+        st, sc = self.state, self.sc
+        row = {key: v / st.cycle_steps for key, v in st.cycle_sum.items()}
+        row.update({(u, f"{o}@end"): v for (u, o), v in st.latest.items()})
+        st.rows.append(row)
+        st.cycle_sum, st.cycle_steps = {}, 0
+        st.cycle += 1
+        if not sc.replay or not self.slow:
+            st.this_cycle = []
+            return
+        if st.replaying:
+            st.since_check += 1
+            if st.since_check >= sc.check_every:  # run the fast units one more cycle
+                st.replaying, st.since_check = False, 0
+                st.previous, st.this_cycle = st.reference, []
+                st.events.append((st.cycle, "check: fast units stepped for one cycle"))
+            return
+        if st.previous is not None:
+            diff = _cycle_difference(st.previous, st.this_cycle, self.handover)
+            if diff <= sc.periodic_tol:
+                st.replaying, st.reference, st.since_check = True, st.this_cycle, 0
+                st.events.append((st.cycle, f"replay: fast units periodic (difference {diff:.2e} "
+                                            f"<= {sc.periodic_tol:g})"))
+            elif st.events and st.events[-1][1].startswith("check"):
+                st.events.append((st.cycle, f"stepping: fast units changed by {diff:.2e}"))
+        st.previous, st.this_cycle = st.this_cycle, []
+
+    # --- save and resume ---------------------------------------------------------------
+    def save(self, path):
+        fmus = {}
+        for u in self.units:
+            s = u.fmu.getFMUstate()
+            fmus[u.name] = (bytes(u.fmu.serializeFMUstate(s)), u.time)
+            u.fmu.freeFMUstate(s)
+        with Path(path).open("wb") as f:
+            pickle.dump({"scenario": self.sc.path.name, "units": fmus, "master": self.state}, f)
+
+    def restore(self, path):
+        with Path(path).open("rb") as f:
+            data = pickle.load(f)
+        for u in self.units:
+            blob, u.time = data["units"][u.name]
+            s = u.fmu.deSerializeFMUstate(blob)
+            u.fmu.setFMUstate(s)
+            u.fmu.freeFMUstate(s)
+        self.state = data["master"]
+
+    def close(self):
+        for u in self.units:
+            u.fmu.freeInstance()
+        shutil.rmtree(self.workdir, ignore_errors=True)
+
+
+def _cycle_difference(a, b, keys):
+    """Largest difference between two cycles of handover signals, relative to their range."""
+    worst = 0.0
+    for key in keys:
+        x = np.array([s[key] for s in a])
+        y = np.array([s[key] for s in b])
+        scale = max(np.abs(x).max(), np.abs(y).max(), 1e-300)
+        worst = max(worst, float(np.abs(x - y).max() / scale))
+    return worst
+
+
+def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=None, resume=None,
+        trace_cycles=None):
     """Step the scenario's units for ``cycles`` engine cycles.
+
+    Parameters
+    ----------
+    save : path, optional
+        Write the run's state there at the end (``resume`` continues from it).
+    resume : path, optional
+        Continue a saved run of the same scenario up to ``cycles``.
+    trace_cycles : int, optional
+        Keep crank-angle traces of the last so many cycles (default: all when the run has
+        at most 4 cycles, else the last 2).
 
     Returns
     -------
     dict
-        ``time`` [s] and one array per ``Unit.output`` (SI), plus ``units``: name -> unit.
+        ``columns``: ``time`` [s] and one array per unit output (SI) over the traced steps;
+        ``units``: name -> unit; ``cycles``: one dict per cycle of mean values (and
+        ``name@end``, the value at its end); ``events``: (cycle, text) of the switches.
     """
     cycles = scenario.cycles if cycles is None else cycles
-    paths = ensure_built(fmu_dir, scenario.units)
-    h = np.radians(scenario.step_deg) / scenario.speed
-    n_steps = int(round(cycles * 720.0 / scenario.step_deg))
-    workdir = tempfile.mkdtemp(prefix="ringfmu_run_")
-    units = []
+    trace_cycles = (cycles if cycles <= 4 else 2) if trace_cycles is None else trace_cycles
+    master = Master(scenario, fmu_dir)
     try:
-        for name in scenario.units:
-            units.append(_open(name, str(paths[name]), workdir, scenario.start_values[name]))
-        by_name = {u.name: u for u in units}
-        links = [(by_name[s], so, by_name[d], by_name[d].variables[di].valueReference)
-                 for s, so, d, di in scenario.connections if s in by_name and d in by_name]
-        columns = {"time": np.empty(n_steps + 1)}
-        unit_of = {"time": "s"}
-        for u in units:
-            for name in u.outputs:
-                columns[f"{u.name}.{name}"] = np.empty(n_steps + 1)
-                unit_of[f"{u.name}.{name}"] = u.variables[name].unit or "1"
-        latest = {}
-
-        def read(unit):
-            for name, value in zip(unit.outputs, unit.fmu.getReal(unit.out_vrs)):
-                latest[(unit.name, name)] = value
-
-        def push_inputs(unit):
-            # a unit later in the order has no value yet at initialization: the input
-            # keeps its start value until then
-            for src, out, dst, vr in links:
-                if dst is unit and (src.name, out) in latest:
-                    unit.fmu.setReal([vr], [latest[(src.name, out)]])
-
-        def record(k, t):
-            columns["time"][k] = t
-            for (unit, name), value in latest.items():
-                columns[f"{unit}.{name}"][k] = value
-
-        for u in units:  # initialization in coupling order: inputs from the units before
-            push_inputs(u)
-            u.fmu.exitInitializationMode()
-            read(u)
-        record(0, 0.0)
-        steps_per_cycle = int(round(720.0 / scenario.step_deg))
-        bar = tqdm(total=cycles, unit="cycle", disable=not progress, desc=scenario.path.stem)
-        for k in range(1, n_steps + 1):
-            t = (k - 1) * h
-            for u in units:  # Gauss-Seidel: each unit sees what the previous ones just computed
-                push_inputs(u)
-                u.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
-                read(u)
-            record(k, k * h)
-            if k % steps_per_cycle == 0:
+        master.initialize()
+        if resume:
+            master.restore(resume)
+        st = master.state
+        n_steps = cycles * master.steps_per_cycle
+        first_traced = n_steps - trace_cycles * master.steps_per_cycle
+        if not resume and first_traced <= 0:
+            st.traces.append((0.0, dict(st.latest)))
+        bar = tqdm(total=cycles, initial=st.cycle, unit="cycle", disable=not progress,
+                   desc=scenario.path.stem)
+        while st.step < n_steps:
+            done = st.cycle
+            master.advance()
+            if st.step > first_traced:
+                st.traces.append((st.step * master.h, dict(st.latest)))
+            if st.cycle > done:
                 bar.update(1)
-                bar.set_postfix(t=f"{k * h:.3f} s")
+                bar.set_postfix(_progress(st, master.h * master.steps_per_cycle))
         bar.close()
-        for u in units:
+        if save:
+            master.save(save)
+        for u in master.units:
             u.fmu.terminate()
+        result = _result(master)
     finally:
-        for u in units:
-            u.fmu.freeInstance()
-        shutil.rmtree(workdir, ignore_errors=True)
-    return {"columns": columns, "units": unit_of}
+        master.close()
+    return result
+
+
+def _progress(st, cycle_time):
+    row = st.rows[-1]
+    loc = sum(row.get(k, 0.0) for k in (("RingLinerLubrication", "mdot_up_scrape1"),
+                                         ("OilTransport", "mdot_loc_gap1"),
+                                         ("LinerVaporization", "mdot_vap")))
+    return {"t": f"{st.cycle * cycle_time:.2f} s", "LOC": f"{loc * 3.6e6:.3g} g/h",
+            "mode": "replay" if st.replaying else "step"}
+
+
+def _result(master):
+    st = master.state
+    traces = st.traces
+    columns = {"time": np.array([t for t, _ in traces])}
+    units = {"time": "s"}
+    for u in master.units:
+        for o in u.outputs:
+            columns[f"{u.name}.{o}"] = np.array([snap.get((u.name, o), np.nan) for _, snap in traces])
+            units[f"{u.name}.{o}"] = u.variables[o].unit or "1"
+    rows = [{f"{u}.{o}": v for (u, o), v in row.items()} for row in st.rows]
+    return {"columns": columns, "units": units, "cycles": rows, "events": list(st.events)}

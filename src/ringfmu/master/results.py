@@ -31,6 +31,53 @@ def read_csv(path):
     return {n: data[:, i] for i, n in enumerate(names)}, units
 
 
+#: per-cycle table: column -> (source key in the cycle means, unit, scale to display)
+_CYCLE_COLUMNS = {
+    "blowby [g/h]": ("GasNetwork.blowby", 3.6e6),
+    "blowby_std [L/min]": ("GasNetwork.blowby_std", 6e4),
+    **{f"P_fric{i} [W]": (f"RingLinerLubrication.P_fric{i}", 1.0) for i in (1, 2, 3)},
+    "LOC_up_scraping [g/h]": ("RingLinerLubrication.mdot_up_scrape1", 3.6e6),
+    "LOC_reverse_flow [g/h]": ("OilTransport.mdot_loc_gap1", 3.6e6),
+    "LOC_vaporization [g/h]": ("LinerVaporization.mdot_vap", 3.6e6),
+    "oil_land2 [mg]": ("OilTransport.m_oil_land2@end", 1e6),
+    "oil_released_land2 [g/h]": ("OilTransport.mdot_release", 3.6e6),
+    "imep [bar]": ("EngineCycle.imep@end", 1e-5),
+}
+
+
+def cycle_table(result, displacement, speed) -> dict:
+    """One row per cycle: blow-by, friction power per ring, LOC per mechanism in g/h and
+    g/kWh of indicated power (IMEP x displacement x cycles per second), land oil.
+
+    displacement [m^3] of one cylinder; speed [rad/s].
+    """
+    rows = result["cycles"]
+    table = {"cycle [-]": np.arange(1, len(rows) + 1, dtype=float)}
+    for col, (key, scale) in _CYCLE_COLUMNS.items():
+        if rows and key in rows[0]:
+            table[col] = np.array([r[key] for r in rows]) * scale
+    if "imep [bar]" in table:
+        power_kw = table["imep [bar]"] * 1e5 * displacement * speed / (4 * np.pi) / 1e3
+        for mech in ("up_scraping", "reverse_flow", "vaporization"):
+            col = f"LOC_{mech} [g/h]"
+            if col in table:
+                table[f"LOC_{mech} [g/kWh]"] = table[col] / np.where(power_kw > 0, power_kw, np.nan)
+    loc = [c for c in table if c.startswith("LOC_") and c.endswith("[g/h]")]
+    if loc:
+        table["LOC_total [g/h]"] = sum(table[c] for c in loc)
+    return table
+
+
+def write_table(table, path) -> Path:
+    """A dict of equal-length columns ("name [unit]") as CSV."""
+    path = Path(path)
+    with path.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(list(table))
+        w.writerows(np.column_stack(list(table.values())).tolist())
+    return path
+
+
 def _display(values, unit, display):
     factor, offset = UNITS[unit].display[display]
     return values * factor + offset

@@ -20,6 +20,8 @@ ENGINE_ALIASES = {"speed": ("speed", "omega")}
 #: the units a scenario runs unless its [system] units says otherwise, in coupling order
 DEFAULT_SYSTEM = ("CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics",
                   "RingLinerLubrication", "OilTransport", "LinerVaporization")
+#: units that may step slower than the crank-angle step and take replayed inputs
+SLOW_UNITS = ("OilTransport", "LinerVaporization")
 #: the coupling of the present units: (source unit, output, target unit, input)
 CONNECTIONS = (
     ("CrankKinematics", "theta", "EngineCycle", "theta"),
@@ -65,6 +67,17 @@ class Scenario:
     units: list = field(default_factory=list)
     start_values: dict = field(default_factory=dict)  # unit -> {variable: value}
     connections: tuple = CONNECTIONS
+    #: long-run settings (see master.cosim): units stepped at slow_step_deg, replay of the
+    #: fast units' periodic cycle, its tolerance and how often it is checked [cycles]
+    slow_units: tuple = SLOW_UNITS
+    slow_step_deg: float = 0.0  # 0: the step of the fast units
+    replay: bool = False
+    periodic_tol: float = 1e-3
+    check_every: int = 50
+
+    def __post_init__(self):
+        if not self.slow_step_deg:
+            self.slow_step_deg = self.step_deg
 
 
 def _value(var, raw, base: Path):
@@ -104,5 +117,13 @@ def load(path) -> Scenario:
     step = to_si(run.get("step", "0.5 deg"), "deg")
     if not 0.0 < step <= 10.0:
         raise ValueError(f"{path}: [run] step = {step:g} deg is outside the valid range (0, 10] deg")
+    slow_step = to_si(run.get("slow_step", f"{step} deg"), "deg")
+    if not step <= slow_step <= 90.0:
+        raise ValueError(f"{path}: [run] slow_step = {slow_step:g} deg is outside the valid range "
+                         f"[step = {step:g}, 90] deg")
     return Scenario(name=data.get("name", path.stem), path=path, cycles=int(run.get("cycles", 2)),
-                    step_deg=step, speed=speed, units=units, start_values=starts)
+                    step_deg=step, speed=speed, units=units, start_values=starts,
+                    slow_units=tuple(run.get("slow_units", SLOW_UNITS)), slow_step_deg=slow_step,
+                    replay=bool(run.get("replay", False)),
+                    periodic_tol=float(run.get("periodic_tol", 1e-3)),
+                    check_every=int(run.get("check_every", 50)))

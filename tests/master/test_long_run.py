@@ -1,0 +1,67 @@
+"""Long-run master: save/resume, multi-rate slow units, periodic replay of the fast units."""
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ringfmu.master import cosim, scenario
+
+DEFAULT = Path(__file__).resolve().parents[2] / "scenarios" / "isuzu_4jj1_2000rpm.toml"
+UNITS = ["CrankKinematics", "EngineCycle", "GasNetwork", "OilTransport", "LinerVaporization"]
+
+
+def _scenario(**run):
+    sc = scenario.load(DEFAULT)
+    starts = {u: dict(sc.start_values.get(u, {})) for u in UNITS}
+    starts["OilTransport"].update(mdot_supply=2e-6, phi_supply=5.0, nx=240, ny=8)
+    settings = dict(step_deg=2.0, slow_step_deg=2.0) | run
+    return replace(sc, units=UNITS, start_values=starts, **settings)
+
+
+def _last(result, name):
+    return result["cycles"][-1][name]
+
+
+def test_a_resumed_run_equals_the_uninterrupted_one(fmu_dir, tmp_path):
+    sc = _scenario()
+    whole = cosim.run(sc, fmu_dir=fmu_dir, cycles=3, progress=False)
+    saved = tmp_path / "run.pkl"
+    cosim.run(sc, fmu_dir=fmu_dir, cycles=2, progress=False, save=saved)
+    resumed = cosim.run(sc, fmu_dir=fmu_dir, cycles=3, progress=False, resume=saved)
+    assert len(resumed["cycles"]) == 3
+    assert resumed["cycles"] == whole["cycles"]
+    for name, column in whole["columns"].items():
+        np.testing.assert_array_equal(resumed["columns"][name], column, err_msg=name)
+
+
+def test_periodic_replay_gives_the_oil_of_full_stepping(fmu_dir):
+    """Stated tolerance: oil on the land, released and evaporated within 0.5 %."""
+    full = cosim.run(_scenario(), fmu_dir=fmu_dir, cycles=6, progress=False)
+    fast = cosim.run(_scenario(replay=True, periodic_tol=5e-3, check_every=2), fmu_dir=fmu_dir,
+                     cycles=6, progress=False)
+    assert any(text.startswith("replay") for _, text in fast["events"])
+    for name in ("OilTransport.m_oil_land2@end", "OilTransport.m_released@end",
+                 "LinerVaporization.m_vap@end"):
+        assert _last(fast, name) == pytest.approx(_last(full, name), rel=5e-3), name
+    assert _last(fast, "OilTransport.m_supplied@end") == pytest.approx(
+        _last(full, "OilTransport.m_supplied@end"), rel=1e-12)
+
+
+def test_slow_units_at_twice_the_step_keep_the_oil_and_the_vapour(fmu_dir):
+    """Stated tolerance: 2 % on land oil and evaporated mass after 3 cycles."""
+    base = cosim.run(_scenario(), fmu_dir=fmu_dir, cycles=3, progress=False)
+    slow = cosim.run(_scenario(slow_step_deg=4.0), fmu_dir=fmu_dir, cycles=3, progress=False)
+    for name in ("OilTransport.m_oil_land2@end", "LinerVaporization.m_vap@end"):
+        assert _last(slow, name) == pytest.approx(_last(base, name), rel=0.02), name
+
+
+def test_halving_the_step_changes_blowby_per_cycle_by_under_one_percent(fmu_dir):
+    units = ["CrankKinematics", "EngineCycle", "GasNetwork"]
+    sc = scenario.load(DEFAULT)
+    sc = replace(sc, units=units, start_values={u: sc.start_values.get(u, {}) for u in units})
+    coarse = cosim.run(replace(sc, step_deg=1.0, slow_step_deg=1.0), fmu_dir=fmu_dir, cycles=2,
+                       progress=False)
+    fine = cosim.run(replace(sc, step_deg=0.5, slow_step_deg=0.5), fmu_dir=fmu_dir, cycles=2,
+                     progress=False)
+    assert _last(coarse, "GasNetwork.blowby") == pytest.approx(_last(fine, "GasNetwork.blowby"), rel=0.01)
