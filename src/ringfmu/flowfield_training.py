@@ -16,10 +16,10 @@ import torch
 from tqdm import tqdm
 
 from .physics import land_cfd
-from .physics.flow_predictor import FlowFieldNet, normalise, ssim
+from .physics.flow_predictor import FlowFieldNet, nearest_base, normalise, ssim
 from .physics.land_gas import CrossSection
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
+from . import MODELS
 WEIGHTS = "flowfield.pt"
 # design space: land height, clearance, chamfers, gap width [m], split, groove share [-],
 # p_in, p_out [Pa].  Bounds span the lands of car and truck engines (seed 000 Fig. 11
@@ -80,7 +80,7 @@ def train(n_train=800, n_test=60, n_base=6, epochs=300, seed=2025, workers=2, ou
     t_data = time.perf_counter() - t0
 
     def tensors(p):
-        idx = [_nearest(base_p, q) for q in p]
+        idx = [nearest_base(q, base_p, LO, HI) for q in p]
         return (torch.as_tensor(base_f[idx]), torch.as_tensor(normalise(p, LO, HI), dtype=torch.float32))
 
     xb, xp = tensors(train_p)
@@ -135,12 +135,6 @@ def evaluate(net, inputs, target, data_range) -> dict:
     s = ssim(pred, target, data_range)
     return dict(mse=float(mse.mean()), nmse_mean=float(nmse.mean()), nmse_max=float(nmse.max()),
                 ssim_mean=float(s.mean()), ssim_min=float(s.min()))
-
-
-def _nearest(base_p, q):
-    g = normalise(q, LO, HI)[:5]
-    gb = normalise(base_p, LO, HI)[:, :5]
-    return int(np.argmin(((gb - g) ** 2).sum(axis=1)))
 
 
 def card(info: dict) -> str:

@@ -25,12 +25,12 @@ from pathlib import Path
 import fmpy
 import pythonfmu
 
+from .. import MODELS  # trained weights a unit may ship (resource_files)
 from .catalog import UNITS
 from .model_description import model_description
 
 PACKAGE = Path(__file__).resolve().parents[1]  # src/ringfmu
 NATIVE = Path(__file__).with_name("native") / "ringfmu_fmi2.c"
-MODELS = PACKAGE.parents[1] / "models"  # trained weights a unit may ship (resource_files)
 FMI_HEADERS = Path(fmpy.__file__).with_name("c-code")
 _GUID_NAMESPACE = uuid.UUID("6f1c2a40-1b9e-4a51-9d55-2f7c3e5b8a10")
 

@@ -109,6 +109,7 @@ class Master:
                              f"whole steps of {scenario.step_deg:g} deg")
         self.slow = [u for u in self.units if u.name in scenario.slow_units]
         self.fast = [u for u in self.units if u.name not in scenario.slow_units]
+        self._slow_names = {u.name for u in self.slow}
         # the signals the fast units hand to the slow ones (replayed)
         self.handover = sorted({(s.name, o) for s, o, d, _ in self.links if d in self.slow and s in self.fast})
         self.state = MasterState()
@@ -164,10 +165,6 @@ class Master:
         st.step += 1
         if st.step % self.steps_per_cycle == 0:
             self._end_of_cycle()
-
-    @property
-    def _slow_names(self):
-        return {u.name for u in self.slow}
 
     def _end_of_cycle(self):
         st, sc = self.state, self.sc

@@ -71,6 +71,13 @@ def normalise(params, lo, hi):
     return (p - lo) / (hi - lo)
 
 
+def nearest_base(params, base_params, lo, hi) -> int:
+    """Index of the base profile whose geometry is nearest (normalised Euclidean distance)."""
+    g = normalise(params, lo, hi)[:N_GEOMETRY]
+    gb = normalise(base_params, lo, hi)[:, :N_GEOMETRY]
+    return int(np.argmin(((gb - g) ** 2).sum(axis=1)))
+
+
 class FlowPredictor:
     """Trained predictor: weights, design space and base profiles from one file."""
 
@@ -90,16 +97,10 @@ class FlowPredictor:
         p = np.asarray(params, dtype=float)
         return bool(np.all(p >= self.lo) and np.all(p <= self.hi) and p[-2] <= self.max_ratio * p[-1])
 
-    def base_index(self, params) -> int:
-        """The base profile whose geometry is nearest (normalised Euclidean distance)."""
-        g = normalise(params, self.lo, self.hi)[:N_GEOMETRY]
-        gb = normalise(self.base_params, self.lo, self.hi)[:, :N_GEOMETRY]
-        return int(np.argmin(((gb - g) ** 2).sum(axis=1)))
-
     def predict(self, params) -> tuple[np.ndarray, np.ndarray]:
         """Normalised (qx, qy) fields, each (NY, NX), for one parameter vector."""
         x = torch.as_tensor(normalise(params, self.lo, self.hi)[None], dtype=torch.float32)
-        base = self.base_fields[self.base_index(params)][None]
+        base = self.base_fields[nearest_base(params, self.base_params, self.lo, self.hi)][None]
         with torch.no_grad():
             out = self.net(base, x)[0].numpy().astype(float)
         return out[0], out[1]

@@ -19,6 +19,7 @@ over 350-700 K, diffusion volumes from the formula with Fuller's atomic incremen
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -47,8 +48,11 @@ class Species:
         return 133.3 * 10.0 ** (self.A - self.B / (self.C + T))
 
 
+@functools.lru_cache(maxsize=None)
 def species_from_library(name: str) -> Species:
-    """Species data from `chemicals`; raises ValueError for a name it does not know."""
+    """Species data from `chemicals`; raises ValueError for a name it does not know.
+
+    Cached: the library's tables do not change within a process."""
     from chemicals import acentric, critical, identifiers, phase_change, vapor_pressure
     from chemicals.elements import simple_formula_parser
 

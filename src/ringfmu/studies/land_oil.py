@@ -20,7 +20,8 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from ..fmi.slaves.oil_transport import _REPO_MODELS, WEIGHTS
+from .. import MODELS
+from ..fmi.slaves.oil_transport import WEIGHTS
 from ..master import cosim, scenario as sc
 from ..physics import hybrid_flow, land_oil, oil as oil_props
 from ..physics.flow_predictor import FlowPredictor
@@ -58,7 +59,7 @@ def equilibrium(cycle, phi_gap1=0.0, phi_gap2=120.0, phi_supply=10.0, supply=7.2
     """
     land = land_oil.Land(math.pi * bore, section, nx, ny)
     weights = land_oil.row_weights(land)
-    pred = FlowPredictor(_REPO_MODELS / WEIGHTS) if predictor else None
+    pred = FlowPredictor(MODELS / WEIGHTS) if predictor else None
     oil = oil_props.from_viscosity_grades(91.057e-6, 14.0e-6, 866.0, 1e-8)
     x = lambda phi: phi / 360.0 * land.circumference
     drives, used = [], 0

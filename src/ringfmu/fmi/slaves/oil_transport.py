@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ... import MODELS
 from ...physics import hybrid_flow, land_oil
 from ...physics.land_gas import CrossSection
 from ..interface import FmiError, input_, output, parameter
@@ -26,7 +27,6 @@ from .oil_params import OIL, make_oil, oil_problems
 
 N_SECTORS = 24
 WEIGHTS = "flowfield.pt"
-_REPO_MODELS = Path(__file__).resolve().parents[4] / "models"
 _FLOW = dict(display_unit="g/h", min=-10.0, max=10.0)
 
 
@@ -131,7 +131,7 @@ class OilTransport(RingSlave):
         """The FMU's resources; outside an FMU (in-process use) the repository's models/."""
         if self.resources and (Path(self.resources) / WEIGHTS).is_file():
             return Path(self.resources) / WEIGHTS
-        return _REPO_MODELS / WEIGHTS
+        return MODELS / WEIGHTS
 
     def setup(self):
         section = CrossSection(self.h_land2, self.c_land2, self.chamfer_top, self.chamfer_bottom)
