@@ -14,6 +14,7 @@ from pathlib import Path
 
 from ..fmi.catalog import UNITS
 from ..fmi.si_units import to_si
+from .ordering import coupling_order
 
 #: scenario name -> names of the FMU variables it sets
 ENGINE_ALIASES = {"speed": ("speed", "omega")}
@@ -98,7 +99,12 @@ def load(path) -> Scenario:
     unknown = set(sections) - set(UNITS)
     if unknown:
         raise ValueError(f"{path}: unknown unit(s) {sorted(unknown)}; valid: {sorted(UNITS)}")
-    units = list(data.get("system", {}).get("units", DEFAULT_SYSTEM))
+    listed = list(data.get("system", {}).get("units", DEFAULT_SYSTEM))
+    unknown = set(listed) - set(UNITS)
+    if unknown:
+        raise ValueError(f"{path}: [system] units names unknown unit(s) {sorted(unknown)}; "
+                         f"valid: {sorted(UNITS)}")
+    units = coupling_order(listed, CONNECTIONS)
     starts = {u: {} for u in units}
     for unit in units:
         by_name = {v.name: v for v in UNITS[unit].interface if v.causality != "output"}
