@@ -54,13 +54,14 @@ def _simulate(args):
     displacement = np.pi / 4 * crank.get("bore", 0.0954) ** 2 * crank.get("stroke", 0.1049)
     table = results.cycle_table(result, displacement, sc.speed)
     results.write_table(table, out / "cycles.csv")
+    results.plot_loc(table, out / "loc.png", title=sc.name)
     for cycle, text in result["events"]:
         print(f"  cycle {cycle}: {text}")
     png = results.plot_cycle(result, out / "cycle.png", title=sc.name)
     print(f"{sc.name}, last of {args.cycles or sc.cycles} cycles:")
     for line in results.summary(result):
         print("  " + line)
-    print(f"wrote {csv_path}, {out / 'cycles.csv'} and {png}")
+    print(f"wrote {csv_path}, {out / 'cycles.csv'}, {png} and {out / 'loc.png'}")
     return 0
 
 

@@ -65,3 +65,16 @@ def test_halving_the_step_changes_blowby_per_cycle_by_under_one_percent(fmu_dir)
     fine = cosim.run(replace(sc, step_deg=0.5, slow_step_deg=0.5), fmu_dir=fmu_dir, cycles=2,
                      progress=False)
     assert _last(coarse, "GasNetwork.blowby") == pytest.approx(_last(fine, "GasNetwork.blowby"), rel=0.01)
+
+
+def test_cycle_table_gives_loc_per_indicated_kwh():
+    """17.68 bar IMEP in 0.75 L at 2000 rpm is 22.1 kW per cylinder; 1 g/h is 0.045 g/kWh."""
+    from ringfmu.master import results
+
+    rows = [{"EngineCycle.imep@end": 17.68e5, "LinerVaporization.mdot_vap": 1e-3 / 3600,
+             "OilTransport.mdot_loc_gap1": 0.0, "OilTransport.m_oil_land2@end": 2e-6}]
+    table = results.cycle_table({"cycles": rows}, 0.75e-3, 2000 * np.pi / 30)
+    power_kw = 17.68e5 * 0.75e-3 * (2000 / 60 / 2) / 1e3
+    assert table["LOC_vaporization [g/kWh]"][0] == pytest.approx(1.0 / power_kw, rel=1e-12)
+    assert table["LOC_total [g/h]"][0] == pytest.approx(1.0)
+    assert table["oil_land2 [mg]"][0] == pytest.approx(2.0)

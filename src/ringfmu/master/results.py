@@ -121,8 +121,25 @@ def summary(result) -> list[str]:
     return lines
 
 
+def _ring_panels(cols, last, th, axes):
+    """Ring lift, minimum film and friction of the three rings (where those units ran)."""
+    panels = (("RingDynamics.lift{i}", "m", "um", "ring lift [um]"),
+              ("RingLinerLubrication.h_min{i}", "m", "um", "minimum film [um]"),
+              ("RingLinerLubrication.F_fric{i}", "N/m", None, "friction [N/m]"))
+    for ax, (pattern, unit, display, label) in zip(axes, panels):
+        for i in (1, 2, 3):
+            key = pattern.format(i=i)
+            if key in cols:
+                v = cols[key][last]
+                ax.plot(th, _display(v, unit, display) if display else v, label=f"ring {i}")
+        ax.set_ylabel(label)
+        if ax.lines:
+            ax.legend(loc="upper right", fontsize=8)
+
+
 def plot_cycle(result, path, title="") -> Path:
-    """Cylinder and land pressures, gas temperature and piston motion over the last cycle."""
+    """Last cycle: cylinder and land pressures, piston motion, ring lift, minimum film,
+    friction, and the oil film on the second land (24 sectors x 2 halves)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -130,7 +147,7 @@ def plot_cycle(result, path, title="") -> Path:
 
     cols = result["columns"]
     last, th = last_cycle(cols["CrankKinematics.theta"])
-    fig, axes = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
+    fig, axes = plt.subplots(6, 1, figsize=(8, 16))
     if "EngineCycle.p_cyl" in cols:
         axes[0].plot(th, _display(cols["EngineCycle.p_cyl"][last], "Pa", "bar"), label="cylinder")
         for vessel in ("crown", "land2", "land3"):
@@ -140,14 +157,53 @@ def plot_cycle(result, path, title="") -> Path:
         axes[0].set_yscale("log")
         axes[0].set_ylabel("pressure [bar]")
         axes[0].legend(loc="upper right")
-        axes[1].plot(th, cols["EngineCycle.T_gas"][last])
-        axes[1].set_ylabel("gas temperature [K]")
-    ax = axes[2]
+    ax = axes[1]
     ax.plot(th, _display(cols["CrankKinematics.x_p"][last], "m", "mm"), label="x_p [mm]")
     ax.plot(th, cols["CrankKinematics.v_p"][last], label="v_p [m/s]")
     ax.set_ylabel("piston motion")
     ax.legend(loc="upper right")
-    ax.set_xlabel("crank angle [deg] (360 = firing TDC)")
+    _ring_panels(cols, last, th, axes[2:5])
+    ax = axes[5]
+    if "OilTransport.h_upper1" in cols:
+        sectors = [k for k in range(1, 25)]
+        field = np.array([cols[f"OilTransport.h_{half}{k}"][last][-1] for half in ("upper", "lower")
+                          for k in sectors]).reshape(2, 24) * 1e6
+        im = ax.imshow(field, aspect="auto", extent=(0, 360, 1, 0), cmap="viridis")
+        fig.colorbar(im, ax=ax, label="film [um]")
+        ax.set_xlabel("circumferential position [deg] (second land at the end of the run)")
+        ax.set_ylabel("land half")
+    else:
+        ax.set_visible(False)
+    for a in axes[:5]:
+        a.grid(True, alpha=0.3)
+        a.set_xlim(th[0], th[-1])
+        a.set_xlabel("crank angle [deg] (360 = firing TDC)")
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path)
+
+
+def plot_loc(table, path, title="") -> Path:
+    """LOC by mechanism and oil on the second land against the cycle number."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    n = table["cycle [-]"]
+    for mech in ("up_scraping", "reverse_flow", "vaporization", "total"):
+        key = f"LOC_{mech} [g/h]"
+        if key in table:
+            axes[0].plot(n, table[key], label=mech.replace("_", " "))
+    axes[0].set_ylabel("LOC [g/h]")
+    axes[0].legend(loc="upper right")
+    if "oil_land2 [mg]" in table:
+        axes[1].plot(n, table["oil_land2 [mg]"])
+    axes[1].set_ylabel("oil on the second land [mg]")
+    axes[1].set_xlabel("cycle")
     for a in axes:
         a.grid(True, alpha=0.3)
     fig.suptitle(title)
