@@ -91,13 +91,14 @@ def _open(name, path, workdir, start_values) -> Unit:
 class Master:
     """The units of a scenario, their coupling and the stepping rules."""
 
-    def __init__(self, scenario: Scenario, fmu_dir="fmus"):
+    def __init__(self, scenario: Scenario, fmu_dir="fmus", opener=None):
         self.sc = scenario
         paths = ensure_built(fmu_dir, scenario.units)
         self.workdir = tempfile.mkdtemp(prefix="ringfmu_run_")
         self.units: list[Unit] = []
+        opener = opener or _open  # a test may put an in-process reference behind the same calls
         for name in scenario.units:
-            self.units.append(_open(name, str(paths[name]), self.workdir, scenario.start_values[name]))
+            self.units.append(opener(name, str(paths[name]), self.workdir, scenario.start_values[name]))
         by_name = {u.name: u for u in self.units}
         self.links = [(by_name[s], so, by_name[d], by_name[d].variables[di].valueReference)
                       for s, so, d, di in scenario.connections if s in by_name and d in by_name]
@@ -231,7 +232,7 @@ def _cycle_difference(a, b, keys):
 
 
 def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=None, resume=None,
-        trace_cycles=None):
+        trace_cycles=None, opener=None):
     """Step the scenario's units for ``cycles`` engine cycles.
 
     Parameters
@@ -253,7 +254,7 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
     """
     cycles = scenario.cycles if cycles is None else cycles
     trace_cycles = (cycles if cycles <= 4 else 2) if trace_cycles is None else trace_cycles
-    master = Master(scenario, fmu_dir)
+    master = Master(scenario, fmu_dir, opener)
     try:
         master.initialize()
         if resume:
