@@ -44,7 +44,15 @@ def _simulate(args):
 
     from .master import cosim, results, scenario
 
+    from .fmi.build import ensure_built
+    from .master import ssp
+
     sc = scenario.load(args.scenario)
+    # the master steps the system as an SSP: the same file other tools load
+    paths = ensure_built(args.dest, sc.units)
+    system = ssp.write_ssp(Path(args.dest) / f"{sc.path.stem}.ssp", {u: paths[u] for u in sc.units},
+                           sc.connections, [sc])
+    sc = scenario.from_ssp(sc, system)
     out = Path(args.out or Path("results") / sc.path.stem)
     out.mkdir(parents=True, exist_ok=True)
     result = cosim.run(sc, fmu_dir=args.dest, cycles=args.cycles, progress=not args.quiet,

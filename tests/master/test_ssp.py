@@ -32,3 +32,18 @@ def test_a_malformed_parameter_set_is_reported(fmu_dir, tmp_path):
         z.writestr("resources/x.ssv", b"<ssv:ParameterSet xmlns:ssv='http://ssp-standard.org/SSP1/"
                    b"SystemStructureParameterValues' version='1.0'/>")
     assert ssp.validate(path)
+
+
+def test_the_master_reads_back_what_the_ssp_declares(fmu_dir, tmp_path):
+    """Scenario -> .ssp -> scenario: same units, coupling and values (parameters and the
+    start values of inputs, e.g. the crank's speed)."""
+    for name in ("isuzu_4jj1_2000rpm", "seed002_80mm_3400rpm"):
+        sc = scenario.load(scenario.Path(__file__).resolve().parents[2] / "scenarios" / f"{name}.toml")
+        fmus = {u: fmu_dir / f"{u}.fmu" for u in sc.units}
+        path = ssp.write_ssp(tmp_path / f"{name}.ssp", fmus, sc.connections, [sc])
+        back = scenario.from_ssp(sc, path)
+        assert back.units == sc.units
+        assert set(back.connections) == {c for c in sc.connections
+                                         if c[0] in sc.units and c[2] in sc.units}
+        assert back.start_values == sc.start_values
+        assert back.start_values["CrankKinematics"]["omega"] == pytest.approx(sc.speed)

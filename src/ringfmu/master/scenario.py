@@ -81,6 +81,18 @@ class Scenario:
             self.slow_step_deg = self.step_deg
 
 
+def from_ssp(sc: Scenario, ssp_path, parameter_set: str | None = None) -> Scenario:
+    """The scenario's run settings with the units, connections and values of an .ssp
+    (what the master steps is what other tools load)."""
+    from dataclasses import replace
+
+    from . import ssp
+
+    units, connections, starts = ssp.read(ssp_path, parameter_set)
+    return replace(sc, units=coupling_order(units, connections), connections=connections,
+                   start_values=starts)
+
+
 def _value(var, raw, base: Path):
     if var.type is float:
         return to_si(raw, var.unit or "1")

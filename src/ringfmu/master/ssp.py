@@ -116,8 +116,9 @@ def write_ssp(path, fmu_paths: dict, connections, scenarios=(), stop_time=0.12) 
     for k, sc in enumerate(scenarios):
         for unit in units:
             spec = {v.name: v for v in CATALOG[unit].interface}
+            # parameters and the start values of inputs (e.g. the crank's speed)
             values = {n: v for n, v in sc.start_values.get(unit, {}).items()
-                      if spec[n].causality == "parameter"}
+                      if spec[n].causality in ("parameter", "input")}
             ref = f"resources/{sc.path.stem}/{unit}.ssv"
             files[ref] = parameter_set(unit, values, sc.path.stem)
             if k == 0:
@@ -130,6 +131,39 @@ def write_ssp(path, fmu_paths: dict, connections, scenarios=(), stop_time=0.12) 
         for ref, data in files.items():
             z.writestr(ref, data)
     return path
+
+
+def read(path, parameter_set: str | None = None):
+    """Units (in element order), connections and start values of an .ssp.
+
+    parameter_set: the folder under resources/ of the .ssv files to apply (a scenario's
+    name); default the ones the SSD binds.  Returns (units, connections, start_values).
+    """
+    with zipfile.ZipFile(path) as z:
+        ssd = etree.fromstring(z.read("SystemStructure.ssd"))
+        ns = {"ssd": SSD, "ssv": SSV}
+        units, starts = [], {}
+        for comp in ssd.iterfind(".//ssd:Elements/ssd:Component", ns):
+            name = comp.get("name")
+            units.append(name)
+            binding = comp.find("ssd:ParameterBindings/ssd:ParameterBinding", ns)
+            source = (f"resources/{parameter_set}/{name}.ssv" if parameter_set
+                      else binding.get("source") if binding is not None else None)
+            starts[name] = _values(name, z.read(source)) if source else {}
+        connections = tuple((c.get("startElement"), c.get("startConnector"), c.get("endElement"),
+                             c.get("endConnector"))
+                            for c in ssd.iterfind(".//ssd:Connections/ssd:Connection", ns))
+    return units, connections, starts
+
+
+def _values(unit, ssv: bytes) -> dict:
+    spec = {v.name: v for v in CATALOG[unit].interface}
+    out = {}
+    for p in etree.fromstring(ssv).iterfind(f".//{{{SSV}}}Parameter"):
+        var, typed = spec[p.get("name")], p[0]
+        raw = typed.get("value")
+        out[var.name] = (raw == "true" if var.type is bool else var.type(raw))
+    return out
 
 
 def validate(path) -> list[str]:
