@@ -78,3 +78,21 @@ def test_cycle_table_gives_loc_per_indicated_kwh():
     assert table["LOC_vaporization [g/kWh]"][0] == pytest.approx(1.0 / power_kw, rel=1e-12)
     assert table["LOC_total [g/h]"][0] == pytest.approx(1.0)
     assert table["oil_land2 [mg]"][0] == pytest.approx(2.0)
+
+
+def test_fixed_point_iteration_converges_the_gas_ring_loop(fmu_dir):
+    """Ring lifts and twists fed back to the gas network agree to 1e-8 of their range in
+    most steps of a cycle (the explicit coupling lets them lag one step); steps where a
+    ring changes its seat (a discontinuous map) may not converge and are counted."""
+    units = ["CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics"]
+    sc = scenario.load(DEFAULT)
+    sc = replace(sc, units=units, start_values={u: sc.start_values.get(u, {}) for u in units},
+                 step_deg=2.0, slow_step_deg=2.0, iterations=12, iteration_tol=1e-8)
+    res = cosim.run(sc, fmu_dir=fmu_dir, cycles=1, progress=False)
+    assert res["unconverged_steps"] < 0.25 * 360  # of 360 steps (2 deg)
+    assert res["iterations_used"] > 2  # the loop did need iterating
+    # at 2 deg the iterated loop lands near the explicit coupling's small-step limit
+    fine = cosim.run(replace(sc, iterations=1, step_deg=0.25, slow_step_deg=0.25), fmu_dir=fmu_dir,
+                     cycles=1, progress=False)
+    assert res["cycles"][-1]["GasNetwork.blowby"] == pytest.approx(
+        fine["cycles"][-1]["GasNetwork.blowby"], rel=0.02)

@@ -14,6 +14,10 @@ Multi-rate and periodic replay (the long-run settings of a scenario's ``[run]``)
   ``check_every`` cycles the fast units run one more cycle and replay goes on only if it
   still repeats.  The switches are reported (``events``).
 
+``iterations`` > 1: per step, the feedback loop (the units between the first one fed back
+and the last one feeding back) is repeated from saved FMU states until the fed-back
+signals agree to ``iteration_tol``; else those signals lag one step.
+
 A run can be saved (every unit's serialized FMU state plus the master's own state) and
 resumed; the resumed run equals the uninterrupted one.
 """
@@ -65,6 +69,10 @@ class MasterState:
     rows: list = field(default_factory=list)  # per-cycle means of every output
     events: list = field(default_factory=list)
     traces: list = field(default_factory=list)  # (time, snapshot) of traced steps
+    iterations_used: int = 1  # most fixed-point iterations one step needed
+    residual: float = 0.0  # largest change of a fed-back signal in a step that hit the limit
+    unconverged_steps: int = 0
+    feedback_scale: object = 0.0  # largest magnitude of each fed-back signal so far
 
 
 def _set(fmu: FMU2Slave, var, value):
@@ -111,6 +119,14 @@ class Master:
         self.slow = [u for u in self.units if u.name in scenario.slow_units]
         self.fast = [u for u in self.units if u.name not in scenario.slow_units]
         self._slow_names = {u.name for u in self.slow}
+        # fixed-point iteration: the fast units from the first one fed back to the last
+        # one feeding back (gas network .. lubrication in the ring pack)
+        pos = {u.name: i for i, u in enumerate(self.fast)}
+        lag = [(s.name, o, d.name) for s, o, d, _ in self.links
+               if s.name in pos and d.name in pos and pos[s.name] >= pos[d.name]]
+        self.feedback = sorted({(s, o) for s, o, _ in lag})
+        self.loop = (self.fast[min(pos[d] for _, _, d in lag):max(pos[s] for s, _, _ in lag) + 1]
+                     if lag else [])
         # the signals the fast units hand to the slow ones (replayed)
         self.handover = sorted({(s.name, o) for s, o, d, _ in self.links if d in self.slow and s in self.fast})
         self.state = MasterState()
@@ -146,9 +162,7 @@ class Master:
             snapshot = st.reference[k]
             st.latest.update({key: v for key, v in snapshot.items() if key[0] not in self._slow_names})
         else:
-            for u in self.fast:  # Gauss-Seidel: each unit sees what the previous ones computed
-                self._push(u, st.latest)
-                self._step(u, self.h)
+            self._fast_sweep()
             st.this_cycle.append({key: v for key, v in st.latest.items() if key[0] not in self._slow_names})
         for key in self.handover:
             st.slow_sum[key] = st.slow_sum.get(key, 0.0) + st.latest[key]
@@ -166,6 +180,46 @@ class Master:
         st.step += 1
         if st.step % self.steps_per_cycle == 0:
             self._end_of_cycle()
+
+    def _fast_sweep(self):
+        """Gauss-Seidel over the fast units; with ``iterations`` > 1 the feedback loop is
+        repeated from saved FMU states until its fed-back signals change by less than
+        ``iteration_tol`` (relative)."""
+        st, sc = self.state, self.sc
+        loop = self.loop if sc.iterations > 1 else []
+        for u in self.fast:
+            if u is (loop[0] if loop else None):
+                break
+            self._push(u, st.latest)
+            self._step(u, self.h)
+        if not loop:
+            return
+        saved = [(u.fmu.getFMUstate(), u.time) for u in loop]
+        previous, change = None, float("inf")
+        for it in range(sc.iterations):
+            if it:
+                for u, (s, t) in zip(loop, saved):
+                    u.fmu.setFMUstate(s)
+                    u.time = t
+            for u in loop:
+                self._push(u, st.latest)
+                self._step(u, self.h)
+            values = np.array([st.latest[k] for k in self.feedback])
+            st.feedback_scale = np.maximum(st.feedback_scale, np.abs(values))
+            if previous is not None:  # change relative to each signal's largest value so far
+                change = float(np.max(np.abs(values - previous) / np.maximum(st.feedback_scale, 1e-300)))
+                if change <= sc.iteration_tol:
+                    break
+            previous = values
+        else:  # the limit was reached
+            st.residual = max(st.residual, change)
+            st.unconverged_steps += 1
+        st.iterations_used = max(st.iterations_used, it + 1)
+        for u, (s, _) in zip(loop, saved):
+            u.fmu.freeFMUstate(s)
+        for u in self.fast[self.fast.index(loop[-1]) + 1:]:
+            self._push(u, st.latest)
+            self._step(u, self.h)
 
     def _end_of_cycle(self):
         st, sc = self.state, self.sc
@@ -304,4 +358,6 @@ def _result(master):
             columns[f"{u.name}.{o}"] = np.array([snap.get((u.name, o), np.nan) for _, snap in traces])
             units[f"{u.name}.{o}"] = u.variables[o].unit or "1"
     rows = [{f"{u}.{o}": v for (u, o), v in row.items()} for row in st.rows]
-    return {"columns": columns, "units": units, "cycles": rows, "events": list(st.events)}
+    return {"columns": columns, "units": units, "cycles": rows, "events": list(st.events),
+            "iterations_used": st.iterations_used, "residual": st.residual,
+            "unconverged_steps": st.unconverged_steps}

@@ -75,6 +75,9 @@ class Scenario:
     replay: bool = False
     periodic_tol: float = 1e-3
     check_every: int = 50
+    #: fixed-point iteration of the feedback loop per step (1 = explicit, one step lag)
+    iterations: int = 1
+    iteration_tol: float = 1e-6
 
     def __post_init__(self):
         if not self.slow_step_deg:
@@ -144,4 +147,6 @@ def load(path) -> Scenario:
                     slow_units=tuple(run.get("slow_units", SLOW_UNITS)), slow_step_deg=slow_step,
                     replay=bool(run.get("replay", False)),
                     periodic_tol=float(run.get("periodic_tol", 1e-3)),
-                    check_every=int(run.get("check_every", 50)))
+                    check_every=int(run.get("check_every", 50)),
+                    iterations=int(run.get("iterations", 1)),
+                    iteration_tol=float(run.get("iteration_tol", 1e-6)))
