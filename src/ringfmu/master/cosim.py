@@ -49,6 +49,10 @@ class Unit:
     out_vrs: list
     time: float = 0.0  # the unit's own communication time (frozen during replay)
 
+    @property
+    def keys(self):
+        return [(self.name, o) for o in self.outputs]
+
 
 @dataclass
 class MasterState:
@@ -58,11 +62,12 @@ class MasterState:
     cycle: int = 0  # completed cycles
     replaying: bool = False
     latest: dict = field(default_factory=dict)  # (unit, output) -> value
+    arrays: dict = field(default_factory=dict)  # unit -> its Real outputs (out_vrs order)
     slow_sum: dict = field(default_factory=dict)  # (unit, output) -> sum over the slow step
     slow_n: int = 0
-    cycle_sum: dict = field(default_factory=dict)  # (unit, output) -> sum over the cycle
+    cycle_sum: dict = field(default_factory=dict)  # unit -> sum of its outputs over the cycle
     cycle_steps: int = 0
-    this_cycle: list = field(default_factory=list)  # fast snapshots of the stepped cycle
+    this_cycle: list = field(default_factory=list)  # per step: fast unit -> outputs (replay only)
     previous: list | None = None  # the cycle before (for the periodicity test)
     reference: list | None = None  # the cycle being replayed
     since_check: int = 0
@@ -110,6 +115,11 @@ class Master:
         by_name = {u.name: u for u in self.units}
         self.links = [(by_name[s], so, by_name[d], by_name[d].variables[di].valueReference)
                       for s, so, d, di in scenario.connections if s in by_name and d in by_name]
+        # per unit: the (source, output) keys and value references of its coupled inputs
+        self.inputs = {u.name: [((s.name, o), vr) for s, o, d, vr in self.links if d is u]
+                       for u in self.units}
+        self.keys = {u.name: u.keys for u in self.units}
+        self.index = {k: i for u in self.units for i, k in enumerate(u.keys)}
         self.h = np.radians(scenario.step_deg) / scenario.speed
         self.steps_per_cycle = int(round(720.0 / scenario.step_deg))
         self.slow_every = max(1, int(round(scenario.slow_step_deg / scenario.step_deg)))
@@ -118,7 +128,6 @@ class Master:
                              f"whole steps of {scenario.step_deg:g} deg")
         self.slow = [u for u in self.units if u.name in scenario.slow_units]
         self.fast = [u for u in self.units if u.name not in scenario.slow_units]
-        self._slow_names = {u.name for u in self.slow}
         # fixed-point iteration: the fast units from the first one fed back to the last
         # one feeding back (gas network .. lubrication in the ring pack)
         pos = {u.name: i for i, u in enumerate(self.fast)}
@@ -133,15 +142,16 @@ class Master:
 
     # --- FMI plumbing -------------------------------------------------------------
     def _read(self, unit):
-        for name, value in zip(unit.outputs, unit.fmu.getReal(unit.out_vrs)):
-            self.state.latest[(unit.name, name)] = value
+        values = unit.fmu.getReal(unit.out_vrs)
+        self.state.arrays[unit.name] = np.asarray(values, dtype=float)
+        self.state.latest.update(zip(self.keys[unit.name], values))
 
     def _push(self, unit, values):
-        # a unit later in the order has no value yet at initialization: the input keeps
-        # its start value until then
-        for src, out, dst, vr in self.links:
-            if dst is unit and (src.name, out) in values:
-                unit.fmu.setReal([vr], [values[(src.name, out)]])
+        # one setReal per unit; a unit later in the order has no value yet at
+        # initialization: the input keeps its start value until then
+        pairs = [(vr, values[key]) for key, vr in self.inputs[unit.name] if key in values]
+        if pairs:
+            unit.fmu.setReal([vr for vr, _ in pairs], [v for _, v in pairs])
 
     def initialize(self):
         for u in self.units:  # in coupling order: inputs from the units before
@@ -159,11 +169,13 @@ class Master:
         st = self.state
         k = st.step % self.steps_per_cycle
         if st.replaying:
-            snapshot = st.reference[k]
-            st.latest.update({key: v for key, v in snapshot.items() if key[0] not in self._slow_names})
+            for name, values in st.reference[k].items():
+                st.arrays[name] = values
+                st.latest.update(zip(self.keys[name], values))
         else:
             self._fast_sweep()
-            st.this_cycle.append({key: v for key, v in st.latest.items() if key[0] not in self._slow_names})
+            if self.sc.replay and self.slow:
+                st.this_cycle.append({u.name: st.arrays[u.name] for u in self.fast})
         for key in self.handover:
             st.slow_sum[key] = st.slow_sum.get(key, 0.0) + st.latest[key]
         st.slow_n += 1
@@ -174,8 +186,9 @@ class Master:
                 self._push(u, means)
                 self._step(u, self.h * self.slow_every)
             st.slow_sum, st.slow_n = {}, 0
-        for key, v in st.latest.items():
-            st.cycle_sum[key] = st.cycle_sum.get(key, 0.0) + v
+        for name, values in st.arrays.items():
+            total = st.cycle_sum.get(name)
+            st.cycle_sum[name] = values.copy() if total is None else total + values
         st.cycle_steps += 1
         st.step += 1
         if st.step % self.steps_per_cycle == 0:
@@ -223,7 +236,8 @@ class Master:
 
     def _end_of_cycle(self):
         st, sc = self.state, self.sc
-        row = {key: v / st.cycle_steps for key, v in st.cycle_sum.items()}
+        row = {key: v / st.cycle_steps for name, total in st.cycle_sum.items()
+               for key, v in zip(self.keys[name], total)}
         row.update({(u, f"{o}@end"): v for (u, o), v in st.latest.items()})
         st.rows.append(row)
         st.cycle_sum, st.cycle_steps = {}, 0
@@ -239,7 +253,7 @@ class Master:
                 st.events.append((st.cycle, "check: fast units stepped for one cycle"))
             return
         if st.previous is not None:
-            diff = _cycle_difference(st.previous, st.this_cycle, self.handover)
+            diff = _cycle_difference(st.previous, st.this_cycle, self.handover, self.index)
             if diff <= sc.periodic_tol:
                 st.replaying, st.reference, st.since_check = True, st.this_cycle, 0
                 st.events.append((st.cycle, f"replay: fast units periodic (difference {diff:.2e} "
@@ -274,12 +288,12 @@ class Master:
         shutil.rmtree(self.workdir, ignore_errors=True)
 
 
-def _cycle_difference(a, b, keys):
+def _cycle_difference(a, b, keys, index):
     """Largest difference between two cycles of handover signals, relative to their range."""
     worst = 0.0
     for key in keys:
-        x = np.array([s[key] for s in a])
-        y = np.array([s[key] for s in b])
+        x = np.array([s[key[0]][index[key]] for s in a])
+        y = np.array([s[key[0]][index[key]] for s in b])
         scale = max(np.abs(x).max(), np.abs(y).max(), 1e-300)
         worst = max(worst, float(np.abs(x - y).max() / scale))
     return worst
