@@ -65,18 +65,22 @@ def test_inertia_alone_releases_the_analytic_h3_flux_into_an_open_groove():
     assert land_oil.balance(LAND, new) == pytest.approx(0.0, abs=1e-22)
 
 
-def test_closed_land_conserves_oil_under_advection_and_inertia():
+@pytest.mark.parametrize("gas, inertia", [(True, False), (False, True), (True, True)],
+                         ids=["advection", "inertia", "both"])
+def test_closed_land_conserves_oil_exactly(gas, inertia):
     """Gas around the land, inertia toward the upper flank (a wall): nothing leaves."""
     rng = np.random.default_rng(1)
     h = rng.random((LAND.ny, LAND.nx)) * 20e-6
     state = land_oil.FilmState(h=h, initial=h.sum() * LAND.dx * LAND.dy)
     v0 = land_oil.volume(LAND, state)
     for k in range(200):
-        qx = 3e-3 * np.sin(0.05 * k)
-        state = land_oil.step(LAND, state, _uniform_drive(qx=qx, a_p=3000.0 * (1.0 + math.cos(0.1 * k))), 2e-4)
+        qx = 3e-3 * np.sin(0.05 * k) if gas else 0.0
+        a_p = 3000.0 * (1.0 + math.cos(0.1 * k)) if inertia else 0.0
+        state = land_oil.step(LAND, state, _uniform_drive(qx=qx, a_p=a_p), 2e-4)
     assert state.loc == 0.0 and state.released_gap == 0.0 and state.released_groove == 0.0
     assert land_oil.volume(LAND, state) == pytest.approx(v0, rel=1e-13)
     assert state.h.min() >= 0.0
+    assert not np.allclose(state.h, h)  # the oil did move
 
 
 def test_film_never_negative_under_strong_reverse_flow_and_loc_is_accounted():
