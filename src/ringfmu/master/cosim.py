@@ -9,7 +9,8 @@ Multi-rate and periodic replay (the long-run settings of a scenario's ``[run]``)
   every ``slow_step`` (a multiple of the step), with the mean of each coupled input over
   their step (mean mass flows carry the right amounts);
 * ``replay = true``: when one cycle of what the fast units hand to the slow units
-  repeats the previous one within ``periodic_tol`` (relative to each signal's range),
+  repeats the previous one within ``periodic_tol`` (root-mean-square difference relative
+  to each signal's largest magnitude),
   the fast units stop and that cycle is replayed to the slow units; every
   ``check_every`` cycles the fast units run one more cycle and replay goes on only if it
   still repeats.  The switches are reported (``events``).
@@ -289,13 +290,15 @@ class Master:
 
 
 def _cycle_difference(a, b, keys, index):
-    """Largest difference between two cycles of handover signals, relative to their range."""
+    """Largest root-mean-square difference between two cycles of handover signals, relative
+    to each signal's largest magnitude (an event one step earlier, e.g. a ring lifting,
+    counts by its duration, not by its jump)."""
     worst = 0.0
     for key in keys:
         x = np.array([s[key[0]][index[key]] for s in a])
         y = np.array([s[key[0]][index[key]] for s in b])
         scale = max(np.abs(x).max(), np.abs(y).max(), 1e-300)
-        worst = max(worst, float(np.abs(x - y).max() / scale))
+        worst = max(worst, float(np.sqrt(np.mean((x - y) ** 2)) / scale))
     return worst
 
 
