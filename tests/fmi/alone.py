@@ -84,8 +84,8 @@ def _land_flows():
 
 
 def _cylinder_gas():
-    """Two cycles at 1 deg: the diesel cylinder pressure, its Woschni coefficient (C1 = 6.18
-    in gas exchange, 2.28 closed, motored velocity) and the piston position."""
+    """Two cycles at 1 deg: the diesel cylinder pressure and temperature, Woschni's gas
+    velocity (C1 = 6.18 in gas exchange, 2.28 closed, motored) and the piston position."""
     from ringfmu.physics import kinematics as k
     from ringfmu.physics import woschni
 
@@ -97,9 +97,9 @@ def _cylinder_gas():
     closed = ((theta % 720.0) > 210.0) & ((theta % 720.0) < 490.0)
     c_m = 2 * 0.1049 * omega / (2 * np.pi)
     w = np.where(closed, woschni.C1_CLOSED, woschni.C1_GAS_EXCHANGE) * c_m
-    h = woschni.heat_transfer_coefficient(0.0954, cyl["p_cyl"], cyl["T_cyl"], w)
-    return np.array(list(zip(cyl["time"], cyl["p_cyl"], h, x)),
-                    dtype=[("time", float), ("p_cyl", float), ("h_gas", float), ("x_p", float)])
+    return np.array(list(zip(cyl["time"], cyl["p_cyl"], cyl["T_cyl"], w, x)),
+                    dtype=[("time", float), ("p_cyl", float), ("T_gas", float), ("w_gas", float),
+                           ("x_p", float)])
 
 
 #: unit -> keyword arguments of simulate_fmu

@@ -280,7 +280,7 @@ def test_negative_film_or_temperature_is_refused(vapor, values, text):
 
 
 def test_refused_input_keeps_what_was_evaporated(vapor):
-    vapor.initialize(p_cyl=2e5, h_gas=900.0)
+    vapor.initialize(p_cyl=2e5, T_gas=900.0, w_gas=16.0)
     for k in range(40):
         vapor.set(x_p=0.05 * math.sin(math.pi * k / 80.0) ** 2)
         vapor.fmu.doStep(k * 1e-4, 1e-4)

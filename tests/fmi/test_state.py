@@ -18,7 +18,7 @@ def _drive(host, name, k):
     elif name == "RingLinerLubrication":  # the piston moves down from TDC and back up
         host.set(x_p=0.01 * math.sin(math.pi * k / 60.0) ** 2 + 1e-6)
     elif name == "LinerVaporization":  # the piston goes down and the liner is exposed
-        host.set(x_p=0.05 * math.sin(math.pi * k / 60.0) ** 2, p_cyl=2e5, h_gas=900.0,
+        host.set(x_p=0.05 * math.sin(math.pi * k / 60.0) ** 2, p_cyl=2e5, T_gas=900.0,
                  ring_speed=50.0)
     elif name == "OilTransport":  # oil supplied, gas down the gap, then back up
         host.set(mdot_gap1=2e-4 if k < 40 else -1e-4, p_crown=30e5 if k < 40 else 4e5, p_land2=5e5,

@@ -50,7 +50,8 @@ CONNECTIONS = (
     ("RingLinerLubrication", "mdot_to_land2", "OilTransport", "mdot_supply"),
     # evaporation from the exposed liner: the cylinder gas, the film the rings leave
     ("EngineCycle", "p_cyl", "LinerVaporization", "p_cyl"),
-    ("EngineCycle", "h_gas", "LinerVaporization", "h_gas"),
+    ("EngineCycle", "T_gas", "LinerVaporization", "T_gas"),
+    ("EngineCycle", "w_gas", "LinerVaporization", "w_gas"),
     ("CrankKinematics", "x_p", "LinerVaporization", "x_p"),
     *((("RingLinerLubrication", f"h_liner{k}", "LinerVaporization", f"h_liner{k}") for k in range(1, 9))),
 )

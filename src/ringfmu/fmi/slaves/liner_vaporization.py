@@ -21,6 +21,7 @@ import numpy as np
 
 from ...physics import liner_vapor as lv
 from ...physics import oil as oil_props
+from ...physics import woschni
 from ..interface import FmiError, input_, output, parameter
 from ..slave import RingSlave
 from .crank_kinematics import BORE
@@ -56,8 +57,9 @@ def _interface():
     )
     ins = (
         input_("p_cyl", 1e5, "Pa", "Cylinder pressure", display_unit="bar", min=1.0, max=1e9),
-        input_("h_gas", 500.0, "W/(m2.K)", "Woschni heat transfer coefficient (EngineCycle)",
-               min=0.0, max=1e6),
+        input_("T_gas", 800.0, "K", "Cylinder gas temperature", min=100.0, max=5000.0),
+        input_("w_gas", 16.0, "m/s", "Woschni characteristic gas velocity (EngineCycle)",
+               min=0.0, max=1e3),
         input_("x_p", 0.0, "m", "Piston position below TDC", display_unit="mm", min=0.0, max=5.0),
         input_("omega", 2000.0 * math.pi / 30.0, "rad/s", "Engine speed", display_unit="rpm",
                min=1.0, max=2000.0),
@@ -137,7 +139,7 @@ class LinerVaporization(RingSlave):
         phi = self._phi + math.degrees(self.ring_speed * h)
         new = lv.vapor_step(self.liner, self.state, self.species_data, self.fresh, h_below,
                             self.h_vortex, self._x, self.x_p, self.z_ocr, phi, self.vortex_width,
-                            self.h_gas, self.p_cyl, h)
+                            self._woschni(), self.p_cyl, h)
         if not np.all(np.isfinite(new.evap_below)):
             raise FmiError(f"evaporation became non-finite at p_cyl = {self.p_cyl:g} Pa")
         self._rates = np.array([new.evap_below - self.state.evap_below,
@@ -148,6 +150,10 @@ class LinerVaporization(RingSlave):
         m = float((new.evap_below + new.evap_dry).sum())
         if self._t - start >= period * (1.0 - 1e-9):
             self._cycle = (self._t, m, (m - m0) / (self._t - start))
+
+    def _woschni(self):
+        """Seed 000 Eq. 18 at the cylinder state [W/(m^2 K)]."""
+        return float(woschni.heat_transfer_coefficient(self.bore, self.p_cyl, self.T_gas, self.w_gas))
 
     def compute_outputs(self):
         st = self.state
