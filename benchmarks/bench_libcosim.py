@@ -13,11 +13,10 @@ import math
 import tempfile
 import time
 import zipfile
-from dataclasses import replace
 from pathlib import Path
 
 from ringfmu.fmi.build import ensure_built
-from ringfmu.master import cosim, scenario, ssp  # noqa: F401
+from ringfmu.master import cosim, scenario, ssp
 
 ROOT = Path(__file__).resolve().parents[1]
 UNITS = ["CrankKinematics", "EngineCycle"]
@@ -33,7 +32,7 @@ def main():
 
     log_output_level(CosimLogLevel.ERROR)
     sc = scenario.load(ROOT / "scenarios" / "isuzu_4jj1_2000rpm.toml")
-    sc = replace(sc, units=UNITS, start_values={u: sc.start_values[u] for u in UNITS})
+    sc = sc.subsystem(UNITS)
     paths = ensure_built(args.fmus, UNITS)
     h = math.radians(sc.step_deg) / sc.speed  # [s]
     with tempfile.TemporaryDirectory() as tmp:

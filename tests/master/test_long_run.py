@@ -59,7 +59,7 @@ def test_slow_units_at_twice_the_step_keep_the_oil_and_the_vapour(fmu_dir):
 def test_halving_the_step_changes_blowby_per_cycle_by_under_one_percent(fmu_dir):
     units = ["CrankKinematics", "EngineCycle", "GasNetwork"]
     sc = scenario.load(DEFAULT)
-    sc = replace(sc, units=units, start_values={u: sc.start_values.get(u, {}) for u in units})
+    sc = sc.subsystem(units)
     coarse = cosim.run(replace(sc, step_deg=1.0, slow_step_deg=1.0), fmu_dir=fmu_dir, cycles=2,
                        progress=False)
     fine = cosim.run(replace(sc, step_deg=0.5, slow_step_deg=0.5), fmu_dir=fmu_dir, cycles=2,
@@ -86,8 +86,7 @@ def test_fixed_point_iteration_converges_the_gas_ring_loop(fmu_dir):
     ring changes its seat (a discontinuous map) may not converge and are counted."""
     units = ["CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics"]
     sc = scenario.load(DEFAULT)
-    sc = replace(sc, units=units, start_values={u: sc.start_values.get(u, {}) for u in units},
-                 step_deg=2.0, slow_step_deg=2.0, iterations=12, iteration_tol=1e-8)
+    sc = sc.subsystem(units, step_deg=2.0, iterations=12, iteration_tol=1e-8)
     res = cosim.run(sc, fmu_dir=fmu_dir, cycles=1, progress=False)
     assert res["unconverged_steps"] < 0.25 * 360  # of 360 steps (2 deg)
     assert res["iterations_used"] > 2  # the loop did need iterating

@@ -29,12 +29,9 @@ def test_scenario_initializes_and_steps_through_fmi(fmu_dir, path):
                                            ("seed000_heavy_duty_diesel_1500rpm", True)])
 def test_seed000_profiles_have_their_gas_flow_direction(fmu_dir, name, reverse):
     """Seed 000 §4.3: the gas engine's flow is always positive, the diesel's reverses."""
-    from dataclasses import replace
-
     sc = scenario.load(Path(__file__).resolve().parents[2] / "scenarios" / f"{name}.toml")
     units = ["CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics"]
-    sc = replace(sc, units=units, start_values={u: sc.start_values[u] for u in units},
-                 step_deg=1.0, slow_step_deg=1.0)
+    sc = sc.subsystem(units, step_deg=1.0)
     cols = cosim.run(sc, fmu_dir=fmu_dir, cycles=2, progress=False, trace_cycles=1)["columns"]
     reverse_deg = np.mean(cols["GasNetwork.mdot_gap1"] < 0) * 720.0
     assert (reverse_deg > 90.0) if reverse else (reverse_deg == 0.0), reverse_deg

@@ -36,6 +36,7 @@ from fmpy.fmi2 import FMU2Slave
 from tqdm import tqdm
 
 from ..fmi.build import ensure_built
+from .results import LOC_SOURCES
 from .scenario import Scenario
 
 
@@ -358,9 +359,7 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
 
 def _progress(st, cycle_time):
     row = st.rows[-1]
-    loc = sum(row.get(k, 0.0) for k in (("RingLinerLubrication", "mdot_up_scrape1"),
-                                         ("OilTransport", "mdot_loc_gap1"),
-                                         ("LinerVaporization", "mdot_vap")))
+    loc = sum(row.get(tuple(key.split(".")), 0.0) for key in LOC_SOURCES.values())
     return {"t": f"{st.cycle * cycle_time:.2f} s", "LOC": f"{loc * 3.6e6:.3g} g/h",
             "mode": "replay" if st.replaying else "step"}
 

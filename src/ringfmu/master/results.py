@@ -31,14 +31,16 @@ def read_csv(path):
     return {n: data[:, i] for i, n in enumerate(names)}, units
 
 
-#: per-cycle table: column -> (source key in the cycle means, unit, scale to display)
+#: the unit outputs giving LOC per mechanism [kg/s]
+LOC_SOURCES = {"up_scraping": "RingLinerLubrication.mdot_up_scrape1",
+               "reverse_flow": "OilTransport.mdot_loc_gap1",
+               "vaporization": "LinerVaporization.mdot_vap"}
+#: per-cycle table: column -> (source key in the cycle means, scale to the column's unit)
 _CYCLE_COLUMNS = {
     "blowby [g/h]": ("GasNetwork.blowby", 3.6e6),
     "blowby_std [L/min]": ("GasNetwork.blowby_std", 6e4),
     **{f"P_fric{i} [W]": (f"RingLinerLubrication.P_fric{i}", 1.0) for i in (1, 2, 3)},
-    "LOC_up_scraping [g/h]": ("RingLinerLubrication.mdot_up_scrape1", 3.6e6),
-    "LOC_reverse_flow [g/h]": ("OilTransport.mdot_loc_gap1", 3.6e6),
-    "LOC_vaporization [g/h]": ("LinerVaporization.mdot_vap", 3.6e6),
+    **{f"LOC_{mech} [g/h]": (key, 3.6e6) for mech, key in LOC_SOURCES.items()},
     "oil_land2 [mg]": ("OilTransport.m_oil_land2@end", 1e6),
     "oil_released_land2 [g/h]": ("OilTransport.mdot_release", 3.6e6),
     "imep [bar]": ("EngineCycle.imep@end", 1e-5),
@@ -58,7 +60,7 @@ def cycle_table(result, displacement, speed) -> dict:
             table[col] = np.array([r[key] for r in rows]) * scale
     if "imep [bar]" in table:
         power_kw = table["imep [bar]"] * 1e5 * displacement * speed / (4 * np.pi) / 1e3
-        for mech in ("up_scraping", "reverse_flow", "vaporization"):
+        for mech in LOC_SOURCES:
             col = f"LOC_{mech} [g/h]"
             if col in table:
                 table[f"LOC_{mech} [g/kWh]"] = table[col] / np.where(power_kw > 0, power_kw, np.nan)

@@ -84,6 +84,16 @@ class Scenario:
         if not self.slow_step_deg:
             self.slow_step_deg = self.step_deg
 
+    def subsystem(self, units, **changes) -> "Scenario":
+        """The same scenario with only ``units`` (their start values kept) and ``changes``;
+        a new ``step_deg`` without ``slow_step_deg`` steps the slow units with it."""
+        from dataclasses import replace
+
+        if "step_deg" in changes:
+            changes.setdefault("slow_step_deg", changes["step_deg"])
+        return replace(self, units=list(units),
+                       start_values={u: self.start_values.get(u, {}) for u in units}, **changes)
+
 
 def from_ssp(sc: Scenario, ssp_path, parameter_set: str | None = None) -> Scenario:
     """The scenario's run settings with the units, connections and values of an .ssp

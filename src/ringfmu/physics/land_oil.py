@@ -258,7 +258,7 @@ def _substep(land, h, d: Drive, H_c, H_f, dt):
         Fi[-1] = share * inertia * hb ** 3 * dx
     Fy = Fg + Fi
     # cap each cell's outflow at its content (keeps h >= 0, conserves mass exactly)
-    out = (np.maximum(np.roll(-Fx, 0, axis=1), 0.0) + np.maximum(np.roll(Fx, -1, axis=1), 0.0)
+    out = (np.maximum(-Fx, 0.0) + np.maximum(np.roll(Fx, -1, axis=1), 0.0)
            + np.maximum(-Fy[:-1], 0.0) + np.maximum(Fy[1:], 0.0))
     scale = np.where(out * dt > h * area, h * area / np.maximum(out * dt, 1e-300), 1.0)
     Fx = Fx * np.where(Fx > 0, np.roll(scale, 1, axis=1), scale)

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import argparse
 import math
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -34,8 +33,7 @@ DEFAULT_SCENARIO = Path(__file__).resolve().parents[3] / "scenarios" / "isuzu_4j
 def boundary_cycle(path=DEFAULT_SCENARIO, positive=False, step_deg=1.0, fmu_dir="fmus"):
     """The land's gas boundary over the last of two cycles, through FMI."""
     s = sc.load(path)
-    s = replace(s, units=list(GAS_UNITS), step_deg=step_deg, slow_step_deg=step_deg,
-                start_values={u: s.start_values.get(u, {}) for u in GAS_UNITS})
+    s = s.subsystem(GAS_UNITS, step_deg=step_deg)
     if positive:
         s.start_values["GasNetwork"] = dict(s.start_values["GasNetwork"], end_gap2=2.0e-3)
     cols = cosim.run(s, fmu_dir=fmu_dir, cycles=2, progress=False)["columns"]

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import math
-from dataclasses import replace
 
 import numpy as np
 from tqdm import tqdm
@@ -31,7 +30,7 @@ def gas_cycle(path=DEFAULT_SCENARIO, step_deg=1.0, fmu_dir="fmus"):
     """Cylinder pressure, Woschni h and piston position over one cycle, through FMI."""
     s = sc.load(path)
     units = ["CrankKinematics", "EngineCycle"]
-    s = replace(s, units=units, step_deg=step_deg, slow_step_deg=step_deg, start_values={u: s.start_values.get(u, {}) for u in units})
+    s = s.subsystem(units, step_deg=step_deg)
     cols = cosim.run(s, fmu_dir=fmu_dir, cycles=1, progress=False)["columns"]
     n = int(round(720.0 / step_deg))
     get = lambda key: np.asarray(cols[key])[1:n + 1]
