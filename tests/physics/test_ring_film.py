@@ -103,3 +103,19 @@ def test_taper_face_passes_oil_up_and_scrapes_it_down():
     down = rf.solve_sliding(taper, 1e-6, -5.0, 0.01, 1e5, 1e5, h_in=3e-6)  # piston moving down
     assert up.h_left > 1.5 * down.h_left
     assert down.scraped > up.scraped
+
+
+@pytest.mark.parametrize("h_in, hdot, p1, p2", [
+    (1e-3, 0.0, 1e5, 1e5), (1e-3, -2e-4, 30e5, 5e5), (0.7e-6, -2e-5, 5e5, 20e5),
+    (0.6e-6, 0.0, 1e5, 1e5), (0.6e-6, -2e-5, 5e5, 20e5), (0.6e-6, -2e-5, 20e5, 5e5),
+    (0.55e-6, 0.0, 1e5, 1e5)])
+def test_direct_inlet_equals_the_root_search_of_the_exit_condition(h_in, hdot, p1, p2):
+    """The flux and meniscus from the pressure integrals solve the same Reynolds exit
+    condition as the search on the exit mismatch, to the face grid."""
+    face = rf.FaceProfile(width=2.5e-3, curvature=1.92, offset=0.3e-3)
+    args = (face, 1e-6, 2.0, hdot, 0.01, 0.224e-6, p1, p2)
+    (x_direct, q_direct), (x_search, q_search) = (
+        rf._inlet(args, h_in, False, 0.0, direct=d) for d in (True, False))
+    assert q_direct == pytest.approx(q_search, rel=2e-5)
+    assert x_direct == pytest.approx(x_search, abs=0.1 * face.width / (rf.N_GRID - 1))
+    assert (x_direct > 0.0) == (h_in < 0.65e-6)  # the thin supply sets a meniscus

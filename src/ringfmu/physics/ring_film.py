@@ -123,6 +123,139 @@ def _mismatch(profile, h0, U, hdot, mu, sigma, p1, p2, xi1, q1, reverse, alpha=0
     return p[k] - p2, (xi, h, dp, p, k)
 
 
+def _face_grid(profile, h0, U, mu, sigma, reverse, n=N_GRID):
+    """Over the whole face: nodes xi, the pressure-flow resistance w = 12 mu / (phi_x h^3)
+    and the shear flux a = U (h + sigma phi_s) / 2, so that dp/dxi = w (a - q)."""
+    xi = np.linspace(0.0, profile.width, n)
+    h = profile.gap(xi, h0, reverse)
+    if sigma > 0.0:
+        H = np.maximum(h / sigma, roughness.H_MIN)
+        px, hs = roughness.phi_x(H), sigma * roughness.phi_s(H)
+    else:
+        px, hs = 1.0, 0.0
+    return xi, 12.0 * mu / (px * h**3), 0.5 * U * (h + hs)
+
+
+def _reduced_drop(p1, p2, alpha):
+    """p2 - p1 in the reduced pressure of Barus' law (the isoviscous problem's)."""
+    return -math.expm1(-alpha * (p2 - p1)) / alpha if alpha else p2 - p1
+
+
+def _cumtrapz(f, xi):
+    return np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(xi))])
+
+
+def _single_valley(s):
+    """Index of the minimum of s when s falls to it and rises after it, else None."""
+    m = int(np.argmin(s))
+    return m if (np.diff(s[:m + 1]) <= 0.0).all() and (np.diff(s[m:]) >= 0.0).all() else None
+
+
+def _flooded_flux(xi, w, a, hdot, drop):
+    """Flux of the flooded film (inlet at the leading edge) without a root search.
+
+    With q(xi) = q1 - hdot xi, dp/dxi = w (s - q1), s = a + hdot xi: the pressure is
+    C(xi) - q1 B(xi) (C, B the integrals of w s and w), linear in q1.  Where s has a
+    single valley the Reynolds exit lies on its rising side, at the node where s = q1,
+    so the exit condition p = p2 there reads G_j = C_j - s_j B_j - drop = 0, G falling
+    along the rising side; between nodes it is interpolated.  A film without rupture
+    reaches the trailing edge: q1 = (C_L - drop) / B_L.  None where s has several
+    valleys (the caller then searches)."""
+    s = a + hdot * xi
+    m = _single_valley(s)
+    if m is None:
+        return None
+    B, C = _cumtrapz(w, xi), _cumtrapz(w * s, xi)
+    edge = (C[-1] - drop) / B[-1]
+    if C[-1] - s[m] * B[-1] - drop < 0.0:  # not even the valley flux builds up p2
+        return edge
+    G = C[m:] - s[m:] * B[m:] - drop
+    if G[0] <= 0.0:
+        return float(s[m])
+    j = int(np.argmax(G <= 0.0))
+    if G[j] > 0.0:  # the exit lies beyond the trailing edge
+        return edge
+    t = G[j - 1] / (G[j - 1] - G[j])
+    return float(s[m + j - 1] + t * (s[m + j] - s[m + j - 1]))
+
+
+def _meniscus(xi, w, a, hdot, q1, drop, x_min):
+    """Meniscus xi1 of the partially flooded film taking the flux q1 at its inlet.
+
+    With q(xi) = q1 - hdot (xi - xi1), dp/dxi = w (r - L), r = a + hdot xi and the level
+    L = q1 + hdot xi1; the exit is the first node after the valley of r where r >= L
+    (else the trailing edge), so p(exit) - p2 = R_k - R(xi1) - L (B_k - B(xi1)) - drop
+    with R, B the integrals of w r and w.  Evaluated for every node up to the profile
+    minimum; the first sign change from the leading edge, interpolated between nodes.
+    NaN when no position balances; None where r has several valleys (the caller then
+    searches)."""
+    r = a + hdot * xi
+    m = _single_valley(r)
+    if m is None:
+        return None
+    R, B = _cumtrapz(w * r, xi), _cumtrapz(w, xi)
+    nodes = np.append(xi[xi < x_min], x_min)
+    level = q1 + hdot * nodes
+    k = m + np.searchsorted(r[m:], level)  # first rising node with r >= L
+    k = np.where((r[m] < level) & (k < len(xi)), k, len(xi) - 1)
+    k = np.maximum(k, np.searchsorted(xi, nodes))  # the exit lies behind the meniscus
+    M = (R[k] - np.interp(nodes, xi, R)) - level * (B[k] - np.interp(nodes, xi, B)) - drop
+    change = np.flatnonzero((np.sign(M[:-1]) != np.sign(M[1:])) | (M[:-1] == 0.0))
+    if not change.size:
+        return math.nan
+    j = int(change[0])
+    if M[j] == 0.0:
+        return float(nodes[j])
+    return float(nodes[j] + M[j] / (M[j] - M[j + 1]) * (nodes[j + 1] - nodes[j]))
+
+UNTOUCHED = "untouched"  # the liner's oil passes the face without a film
+
+
+def _inlet(args, h_in, rev, alpha, direct):
+    """Inlet position xi1 and flux q1 of the film, or UNTOUCHED.  ``direct``: from the
+    pressure integrals on the face grid (:func:`_flooded_flux`, :func:`_meniscus`);
+    otherwise, or where those do not apply, by root search on the exit mismatch."""
+    profile, h0, U, hdot, mu, sigma, p_lead, p_trail = args
+    # flooded inlet: the flux the gap takes with its inlet at the leading edge
+    h_edge = profile.gap(0.0, h0, rev)
+    # squeeze, or a higher gas pressure behind the face, can push oil out backwards at the
+    # inlet: the flux may be negative there (bounded by Poiseuille flow through the edge gap)
+    back = max(p_trail - p_lead, 0.0) * h_edge**3 / (12.0 * mu * 0.5 * profile.width)
+    q_lo = -abs(hdot) * profile.width - back
+    q_hi = 0.75 * U * h_edge + abs(hdot) * profile.width
+    face = _face_grid(profile, h0, U, mu, sigma, rev) if direct else None
+    drop = _reduced_drop(p_lead, p_trail, alpha)
+    q_flooded = _flooded_flux(*face, hdot, drop) if direct else None
+    if q_flooded is None:
+        if direct:
+            return None
+        f = lambda q1: _mismatch(*args, 0.0, q1, rev, alpha)[0]
+        f_lo, f_hi = f(q_lo), f(q_hi)
+        q_flooded = (brentq(f, q_lo, q_hi, xtol=1e-20, rtol=1e-10)
+                     if np.sign(f_lo) != np.sign(f_hi) else q_hi)
+    elif not q_lo <= q_flooded <= q_hi:
+        q_flooded = q_hi
+    supply = U * h_in
+    x_min = min(max(0.5 * profile.width + (-profile.offset if rev else profile.offset), 0.0),
+                profile.width)
+    if q_flooded <= supply:
+        return 0.0, q_flooded
+    if 2.0 * h_in <= profile.gap(x_min, h0, rev) or x_min == 0.0:
+        return UNTOUCHED  # the liner's oil is thinner than half the gap
+    # partially flooded: the meniscus moves in until the gap takes just the supply
+    if direct:
+        xi1 = _meniscus(*face, hdot, supply, drop, x_min)
+        return None if xi1 is None else UNTOUCHED if math.isnan(xi1) else (xi1, supply)
+    g = lambda x1: _mismatch(*args, x1, supply, rev, alpha)[0]
+    xs = np.linspace(0.0, x_min, 17)
+    gs = [g(x) for x in xs]
+    change = [j for j in range(16) if np.sign(gs[j]) != np.sign(gs[j + 1]) or gs[j] == 0.0]
+    if not change:  # no meniscus position balances
+        return UNTOUCHED
+    j = change[0]
+    return brentq(g, xs[j], xs[j + 1], xtol=1e-15, rtol=1e-12), supply
+
+
 def solve(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float, p_trail: float,
           h_in: float, hdot: float = 0.0, sigma: float = 0.0, reverse: bool = False,
           alpha: float = 0.0) -> FilmSolution:
@@ -160,38 +293,23 @@ def solve(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float, p
         raise ValueError(f"film needs h0 > 0, U >= 0, mu > 0; got h0 = {h0:g}, U = {U:g}, mu = {mu:g}")
     rev = reverse
     args = (profile, h0, U, hdot, mu, sigma, p_lead, p_trail)
-    # flooded inlet: the flux the gap takes with its inlet at the leading edge
-    h_edge = profile.gap(0.0, h0, rev)
-    # squeeze, or a higher gas pressure behind the face, can push oil out backwards at the
-    # inlet: the flux may be negative there (bounded by Poiseuille flow through the edge gap)
-    back = max(p_trail - p_lead, 0.0) * h_edge**3 / (12.0 * mu * 0.5 * profile.width)
-    q_lo = -abs(hdot) * profile.width - back
-    q_hi = 0.75 * U * h_edge + abs(hdot) * profile.width
-    f = lambda q1: _mismatch(*args, 0.0, q1, rev, alpha)[0]
-    f_lo, f_hi = f(q_lo), f(q_hi)
-    q_flooded = (brentq(f, q_lo, q_hi, xtol=1e-20, rtol=1e-10)
-                 if np.sign(f_lo) != np.sign(f_hi) else q_hi)
     supply = U * h_in
-    x_min = min(max(0.5 * profile.width + (-profile.offset if rev else profile.offset), 0.0),
-                profile.width)
-    if q_flooded <= supply:
-        xi1, q1 = 0.0, q_flooded
-    elif 2.0 * h_in <= profile.gap(x_min, h0, rev) or x_min == 0.0:
-        # the liner's oil is thinner than half the gap: it passes without touching the face
+    inlet = _inlet(args, h_in, rev, alpha, direct=True)
+    if inlet is not None and inlet is not UNTOUCHED:
+        mismatch, arrays = _mismatch(*args, *inlet, rev, alpha)
+        p = arrays[3][:arrays[4] + 1]
+        # the direct solution is exact to the grid; far off, the film is one it does not cover
+        if abs(mismatch) > 2e-2 * (p.max() - min(p.min(), p_trail)) + 1e-9 * p_trail:
+            inlet = None
+    if inlet is None:
+        inlet = _inlet(args, h_in, rev, alpha, direct=False)
+        if inlet is not UNTOUCHED:
+            arrays = _mismatch(*args, *inlet, rev, alpha)[1]
+    if inlet is UNTOUCHED:  # the liner's oil passes the face without forming a film
         return FilmSolution(q=supply, xi1=profile.width, xi2=profile.width, W=0.0, F=0.0,
                             h_left=h_in, scraped=0.0, p_max=max(p_lead, p_trail))
-    else:  # partially flooded: the meniscus moves in until the gap takes just the supply
-        g = lambda x1: _mismatch(*args, x1, supply, rev, alpha)[0]
-        xs = np.linspace(0.0, x_min, 17)
-        gs = [g(x) for x in xs]
-        change = [j for j in range(16) if np.sign(gs[j]) != np.sign(gs[j + 1]) or gs[j] == 0.0]
-        if not change:  # no meniscus position balances: the oil passes without a film
-            return FilmSolution(q=supply, xi1=profile.width, xi2=profile.width, W=0.0, F=0.0,
-                                h_left=h_in, scraped=0.0, p_max=max(p_lead, p_trail))
-        j = change[0]
-        xi1 = brentq(g, xs[j], xs[j + 1], xtol=1e-15, rtol=1e-12)
-        q1 = supply
-    _, (xi, h, dp, p, k) = _mismatch(*args, xi1, q1, rev, alpha)
+    xi1, q1 = inlet
+    xi, h, dp, p, k = arrays
     xi, h, dp, p = xi[:k + 1], h[:k + 1], dp[:k + 1], p[:k + 1]
     # load above the gas pressure, varying linearly over the face from p_lead to p_trail
     lin = p_lead + (p_trail - p_lead) * xi / profile.width

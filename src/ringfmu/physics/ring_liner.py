@@ -120,10 +120,11 @@ def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max
     lo, hi = math.log(0.05 * s.sigma), math.log(h_max)
     bracket = None
     if guess is not None and 0.05 * s.sigma < guess < h_max:
-        a, b = max(math.log(guess) - 0.3, lo), min(math.log(guess) + 0.3, hi)
-        ra, rb = residual(a), residual(b)
-        if ra > 0.0 > rb:
-            bracket = (a, b)
+        for width in (0.02, 0.3):  # the film changes little over one step: a narrow bracket first
+            a, b = max(math.log(guess) - width, lo), min(math.log(guess) + width, hi)
+            if residual(a) > 0.0 > residual(b):
+                bracket = (a, b)
+                break
     if bracket is None:
         if residual(hi) > 0.0:
             raise ValueError(f"face load = {load:g} N/m is carried with more than {h_max:g} m of film")
