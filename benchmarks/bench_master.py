@@ -49,10 +49,13 @@ def main():
     t_long, res = timed(lambda: run(long, cycles=args.long_cycles, trace_cycles=1))
     stepped = [c for c, text in res["events"] if text.startswith("replay")]
     first = stepped[0] if stepped else args.long_cycles
-    per_replayed = (t_long - t_fmi / args.cycles * first) / max(args.long_cycles - first, 1)
+    secs = res["cycle_seconds"]
+    t_stepped, replayed = sum(secs[:first]), secs[first:]
+    per_replayed = sum(replayed) / max(len(replayed), 1)
     print(f"long run, replay + slow units at 2 deg: {args.long_cycles} cycles in {t_long:.1f} s; "
-          f"replay from cycle {first}; {per_replayed:.2f} s per replayed cycle -> 1000 cycles "
-          f"~{t_fmi / args.cycles * first + per_replayed * (1000 - first):.0f} s")
+          f"replay from cycle {first} ({t_stepped:.0f} s stepped, {t_stepped / first:.1f} s per "
+          f"cycle); {per_replayed:.2f} s per replayed cycle -> 1000 cycles "
+          f"~{t_long - sum(secs) + t_stepped + per_replayed * (1000 - first):.0f} s")
     for cycle, text in res["events"]:
         print(f"  cycle {cycle}: {text}")
 

@@ -1,4 +1,4 @@
-"""The `ringfmu` command line: build, validate, simulate, train-flowfield."""
+"""The `ringfmu` command line: build, validate, simulate, sweep, train-flowfield."""
 from __future__ import annotations
 
 import argparse
@@ -40,12 +40,8 @@ def _validate(args):
 
 
 def _simulate(args):
-    import numpy as np
-
-    from .master import cosim, results, scenario
-
     from .fmi.build import ensure_built
-    from .master import ssp
+    from .master import cosim, results, scenario, ssp
 
     sc = scenario.load(args.scenario)
     # the master steps the system as an SSP: the same file other tools load
@@ -58,9 +54,7 @@ def _simulate(args):
     result = cosim.run(sc, fmu_dir=args.dest, cycles=args.cycles, progress=not args.quiet,
                        save=args.save, resume=args.resume)
     csv_path = results.write_csv(result, out / "timeseries.csv")
-    crank = sc.start_values.get("CrankKinematics", {})
-    displacement = np.pi / 4 * crank.get("bore", 0.0954) ** 2 * crank.get("stroke", 0.1049)
-    table = results.cycle_table(result, displacement, sc.speed)
+    table = results.cycle_table(result, sc.displacement, sc.speed)
     results.write_table(table, out / "cycles.csv")
     results.plot_loc(table, out / "loc.png", title=sc.name)
     for cycle, text in result["events"]:
@@ -71,6 +65,38 @@ def _simulate(args):
         print("  " + line)
     print(f"wrote {csv_path}, {out / 'cycles.csv'}, {png} and {out / 'loc.png'}")
     return 0
+
+
+def _sweep(args):
+    from .master import scenario
+    from .sweep import arrangements, engine, report, stages
+
+    sc = scenario.load(args.scenario)
+    phi1 = sc.start_values.get("RingDynamics", {}).get("phi_gap1", 0.0)
+    arrs = arrangements.grid(phi1, args.grid, near=() if args.no_refine else (2.0, 4.0))
+    settings = stages.Settings(step_deg=args.step or sc.step_deg, scraping_cycles=args.cycles,
+                               threshold=args.threshold / stages.G_PER_H,
+                               transport_cycles=args.transport_cycles)
+    out = Path(args.out or Path("results") / f"{sc.path.stem}_sweep")
+    print(f"{sc.name}: {len(arrs)} gap arrangements ({args.grid:g} deg grid"
+          f"{'' if args.no_refine else ', 2 and 4 deg from the alignments'}) into {out}")
+    res = engine.run(sc, arrs, out, settings, fmu_dir=args.dest, workers=args.workers,
+                     scheduler=args.scheduler, serial=args.serial, retries=args.retries,
+                     progress=not args.quiet, limit=args.limit)
+    rows = res["rows"]
+    if not rows:
+        raise RuntimeError(f"no arrangement finished ({len(res['failures'])} failed)")
+    table = report.ranges(rows, res["baseline"], sc)
+    print(f"{len(rows)} of {len(arrs)} arrangements done, {len(res['failures'])} failed this run")
+    for r in table:
+        print(f"  {r['mechanism']:>13}: {r['min [g/h]']:.3g} - {r['max [g/h]']:.3g} g/h "
+              f"({r['min [g/kWh]']:.3g} - {r['max [g/kWh]']:.3g} g/kWh)")
+    for f in res["failures"]:
+        print(f"  failed {f['key']}: {f['error'].splitlines()[-1]}")
+    written = (report.write_ranges(table, out / "ranges.csv"), report.write_rows(rows, out / "arrangements.csv"),
+               report.plot_scraping(rows, out / "scraping.png", title=sc.name))
+    print("wrote " + ", ".join(map(str, written)))
+    return 0 if not res["failures"] else 1
 
 
 def _train_flowfield(args):
@@ -100,6 +126,26 @@ def main(argv=None) -> int:
     p.add_argument("--save", default=None, help="write the run's state (FMU states + master) here")
     p.add_argument("--resume", default=None, help="continue a run saved with --save")
     p.set_defaults(func=_simulate)
+    p = sub.add_parser("sweep", help="LOC range over ring-gap arrangements (seed 000 §4.4), on Dask")
+    p.add_argument("scenario", help="scenario TOML file")
+    p.add_argument("--grid", type=float, default=10.0, help="gap grid [deg] (default 10)")
+    p.add_argument("--no-refine", action="store_true",
+                   help="no extra points 2 and 4 deg from the gap alignments")
+    p.add_argument("--step", type=float, default=None, help="communication step [deg] "
+                   "(default: the scenario's)")
+    p.add_argument("--cycles", type=int, default=2, help="scraping cycles per arrangement")
+    p.add_argument("--threshold", type=float, default=1.0,
+                   help="oil onto the second land [g/h] above which the oil transport is run")
+    p.add_argument("--transport-cycles", type=int, default=200)
+    p.add_argument("--workers", type=int, default=2, help="local Dask worker processes")
+    p.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler")
+    p.add_argument("--serial", action="store_true", help="no Dask: one arrangement after another")
+    p.add_argument("--retries", type=int, default=2, help="retries of a failed arrangement")
+    p.add_argument("--limit", type=int, default=None, help="stop after so many new arrangements")
+    p.add_argument("--out", default=None, help="sweep folder (default: results/<scenario>_sweep); "
+                   "an interrupted sweep resumes there")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=_sweep)
     p = sub.add_parser("train-flowfield", help="regenerate the land-CFD data and the flow-field "
                        "predictor's weights (seeded)")
     p.add_argument("--out", default=str(Path(__file__).resolve().parents[2] / "models"),

@@ -95,3 +95,18 @@ def test_fixed_point_iteration_converges_the_gas_ring_loop(fmu_dir):
                      cycles=1, progress=False)
     assert res["cycles"][-1]["GasNetwork.blowby"] == pytest.approx(
         fine["cycles"][-1]["GasNetwork.blowby"], rel=0.02)
+
+
+def test_a_subsystem_driven_by_a_recorded_cycle_equals_the_full_run(fmu_dir):
+    """The gas network and vaporization stepped alone on a recorded cycle of the crank and
+    cylinder units receive exactly what those units handed on in the full run."""
+    sc = _scenario().subsystem(["CrankKinematics", "EngineCycle", "GasNetwork", "LinerVaporization"])
+    full = cosim.run(sc, fmu_dir=fmu_dir, cycles=1, progress=False,
+                     record=("CrankKinematics", "EngineCycle"))
+    driven = cosim.run(sc.subsystem(["GasNetwork", "LinerVaporization"]), fmu_dir=fmu_dir, cycles=1,
+                       progress=False, driver=full["recording"])
+    for key in ("GasNetwork.blowby", "GasNetwork.p_land2", "LinerVaporization.mdot_vap",
+                "EngineCycle.p_cyl"):
+        assert driven["cycles"][0][key] == pytest.approx(full["cycles"][0][key], rel=1e-12), key
+    with pytest.raises(ValueError, match="recorded at 2 deg"):
+        cosim.Master(sc.subsystem(["GasNetwork"], step_deg=1.0), fmu_dir, driver=full["recording"])

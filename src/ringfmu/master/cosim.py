@@ -27,6 +27,7 @@ from __future__ import annotations
 import pickle
 import shutil
 import tempfile
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -50,10 +51,21 @@ class Unit:
     outputs: list  # output names, in value-reference order
     out_vrs: list
     time: float = 0.0  # the unit's own communication time (frozen during replay)
+    pooled: bool = False  # the instance belongs to a pool and outlives the run
 
     @property
     def keys(self):
         return [(self.name, o) for o in self.outputs]
+
+
+@dataclass
+class Recording:
+    """One cycle of some units' outputs, step by step (what those units handed on after
+    each step of the cycle); drives a subsystem in their place (``Master(driver=...)``)."""
+
+    keys: dict  # unit -> its output names, in the order of the arrays
+    steps: list  # per step of the cycle: unit -> array of its outputs
+    step_deg: float
 
 
 @dataclass
@@ -80,6 +92,10 @@ class MasterState:
     residual: float = 0.0  # largest change of a fed-back signal in a step that hit the limit
     unconverged_steps: int = 0
     feedback_scale: object = 0.0  # largest magnitude of each fed-back signal so far
+    recorded: list = field(default_factory=list)  # this cycle of the recorded units
+    cycle_seconds: list = field(default_factory=list)  # wall time of each cycle [s]
+    clock: float | None = None
+    last_recorded: list | None = None  # the last complete one
 
 
 def _set(fmu: FMU2Slave, var, value):
@@ -95,10 +111,16 @@ def _open(name, path, workdir, start_values) -> Unit:
                     modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
     fmu.instantiate(loggingOn=False, callbacks=None)
     fmu.setupExperiment(startTime=0.0)
+    return prepare(name, md, fmu, start_values)
+
+
+def prepare(name, md, fmu: FMU2Slave, start_values) -> Unit:
+    """An instantiated FMU after setupExperiment: start values set, left in
+    initialization mode (run() sets the coupled inputs first)."""
     variables = {v.name: v for v in md.modelVariables}
     for key, value in start_values.items():
         _set(fmu, variables[key], value)
-    fmu.enterInitializationMode()  # left in initialization mode: run() sets coupled inputs first
+    fmu.enterInitializationMode()
     outs = [v for v in md.modelVariables if v.causality == "output" and v.type == "Real"]
     return Unit(name, fmu, variables, [v.name for v in outs], [v.valueReference for v in outs])
 
@@ -106,9 +128,18 @@ def _open(name, path, workdir, start_values) -> Unit:
 class Master:
     """The units of a scenario, their coupling and the stepping rules."""
 
-    def __init__(self, scenario: Scenario, fmu_dir="fmus", opener=None):
+    def __init__(self, scenario: Scenario, fmu_dir="fmus", opener=None, driver: Recording | None = None,
+                 record=(), paths=None):
+        """``driver``: a recorded cycle of units that are not stepped; their outputs are
+        replayed to the scenario's units step by step (a subsystem run in the periodic
+        state of the rest).  ``record``: units whose last complete cycle is kept."""
         self.sc = scenario
-        paths = ensure_built(fmu_dir, scenario.units)
+        self.driver = driver
+        self.record = tuple(record)
+        if driver is not None and abs(driver.step_deg - scenario.step_deg) > 1e-12:
+            raise ValueError(f"driver recorded at {driver.step_deg:g} deg cannot drive a run at "
+                             f"{scenario.step_deg:g} deg")
+        paths = paths or ensure_built(fmu_dir, scenario.units)  # paths: FMUs as they are
         self.workdir = tempfile.mkdtemp(prefix="ringfmu_run_")
         self.units: list[Unit] = []
         opener = opener or _open  # a test may put an in-process reference behind the same calls
@@ -121,7 +152,12 @@ class Master:
         self.inputs = {u.name: [((s.name, o), vr) for s, o, d, vr in self.links if d is u]
                        for u in self.units}
         self.keys = {u.name: u.keys for u in self.units}
-        self.index = {k: i for u in self.units for i, k in enumerate(u.keys)}
+        if driver is not None:
+            for s, so, d, di in scenario.connections:
+                if s in driver.keys and s not in by_name and d in by_name:
+                    self.inputs[d].append(((s, so), by_name[d].variables[di].valueReference))
+            self.keys.update({name: [(name, o) for o in outs] for name, outs in driver.keys.items()})
+        self.index = {k: i for keys in self.keys.values() for i, k in enumerate(keys)}
         self.h = np.radians(scenario.step_deg) / scenario.speed
         self.steps_per_cycle = int(round(720.0 / scenario.step_deg))
         self.slow_every = max(1, int(round(scenario.slow_step_deg / scenario.step_deg)))
@@ -139,7 +175,9 @@ class Master:
         self.loop = (self.fast[min(pos[d] for _, _, d in lag):max(pos[s] for s, _, _ in lag) + 1]
                      if lag else [])
         # the signals the fast units hand to the slow ones (replayed)
-        self.handover = sorted({(s.name, o) for s, o, d, _ in self.links if d in self.slow and s in self.fast})
+        self.handover = sorted({(s.name, o) for s, o, d, _ in self.links if d in self.slow and s in self.fast}
+                               | {key for u in self.slow for key, _ in self.inputs[u.name]
+                                  if driver is not None and key[0] in driver.keys})
         self.state = MasterState()
 
     # --- FMI plumbing -------------------------------------------------------------
@@ -155,7 +193,15 @@ class Master:
         if pairs:
             unit.fmu.setReal([vr for vr, _ in pairs], [v for _, v in pairs])
 
+    def _drive(self, k):
+        """The driver's outputs of step k of the cycle (k = -1: the state at t = 0)."""
+        for name, values in self.driver.steps[k].items():
+            self.state.arrays[name] = values
+            self.state.latest.update(zip(self.keys[name], values))
+
     def initialize(self):
+        if self.driver is not None:  # periodic: the end of the recorded cycle is its start
+            self._drive(-1)
         for u in self.units:  # in coupling order: inputs from the units before
             self._push(u, self.state.latest)
             u.fmu.exitInitializationMode()
@@ -170,6 +216,8 @@ class Master:
     def advance(self):
         st = self.state
         k = st.step % self.steps_per_cycle
+        if self.driver is not None:
+            self._drive(k)
         if st.replaying:
             for name, values in st.reference[k].items():
                 st.arrays[name] = values
@@ -191,6 +239,8 @@ class Master:
         for name, values in st.arrays.items():
             total = st.cycle_sum.get(name)
             st.cycle_sum[name] = values.copy() if total is None else total + values
+        if self.record:
+            st.recorded.append({name: st.arrays[name].copy() for name in self.record})
         st.cycle_steps += 1
         st.step += 1
         if st.step % self.steps_per_cycle == 0:
@@ -244,6 +294,11 @@ class Master:
         st.rows.append(row)
         st.cycle_sum, st.cycle_steps = {}, 0
         st.cycle += 1
+        now = time.perf_counter()
+        st.cycle_seconds.append(now - (st.clock or now))
+        st.clock = now
+        if self.record:
+            st.last_recorded, st.recorded = st.recorded, []
         if not sc.replay or not self.slow:
             st.this_cycle = []
             return
@@ -284,9 +339,18 @@ class Master:
             u.fmu.freeFMUstate(s)
         self.state = data["master"]
 
+    def recording(self) -> Recording | None:
+        """The last complete cycle of the ``record`` units."""
+        st = self.state
+        if not self.record or st.last_recorded is None:
+            return None
+        return Recording({n: [o for _, o in self.keys[n]] for n in self.record}, st.last_recorded,
+                         self.sc.step_deg)
+
     def close(self):
         for u in self.units:
-            u.fmu.freeInstance()
+            if not u.pooled:
+                u.fmu.freeInstance()
         shutil.rmtree(self.workdir, ignore_errors=True)
 
 
@@ -304,7 +368,7 @@ def _cycle_difference(a, b, keys, index):
 
 
 def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=None, resume=None,
-        trace_cycles=None, opener=None):
+        trace_cycles=None, opener=None, driver=None, record=(), paths=None):
     """Step the scenario's units for ``cycles`` engine cycles.
 
     Parameters
@@ -316,6 +380,10 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
     trace_cycles : int, optional
         Keep crank-angle traces of the last so many cycles (default: all when the run has
         at most 4 cycles, else the last 2).
+    driver, record
+        See :class:`Master`; the recording of ``record`` is returned as ``recording``.
+    paths : dict, optional
+        Unit -> FMU file to use as it is (default: ``fmu_dir``'s, rebuilt if stale).
 
     Returns
     -------
@@ -326,12 +394,13 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
     """
     cycles = scenario.cycles if cycles is None else cycles
     trace_cycles = (cycles if cycles <= 4 else 2) if trace_cycles is None else trace_cycles
-    master = Master(scenario, fmu_dir, opener)
+    master = Master(scenario, fmu_dir, opener, driver, record, paths)
     try:
         master.initialize()
         if resume:
             master.restore(resume)
         st = master.state
+        st.clock = time.perf_counter()
         n_steps = cycles * master.steps_per_cycle
         first_traced = n_steps - trace_cycles * master.steps_per_cycle
         if not resume and first_traced <= 0:
@@ -352,6 +421,7 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
         for u in master.units:
             u.fmu.terminate()
         result = _result(master)
+        result["recording"] = master.recording()
     finally:
         master.close()
     return result
@@ -376,4 +446,4 @@ def _result(master):
     rows = [{f"{u}.{o}": v for (u, o), v in row.items()} for row in st.rows]
     return {"columns": columns, "units": units, "cycles": rows, "events": list(st.events),
             "iterations_used": st.iterations_used, "residual": st.residual,
-            "unconverged_steps": st.unconverged_steps}
+            "unconverged_steps": st.unconverged_steps, "cycle_seconds": list(st.cycle_seconds)}

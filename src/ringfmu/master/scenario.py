@@ -84,6 +84,14 @@ class Scenario:
         if not self.slow_step_deg:
             self.slow_step_deg = self.step_deg
 
+    @property
+    def displacement(self) -> float:
+        """Swept volume of the cylinder [m^3] (the crank's bore and stroke)."""
+        import math
+
+        crank = self.start_values.get("CrankKinematics", {})
+        return math.pi / 4 * crank.get("bore", 0.0954) ** 2 * crank.get("stroke", 0.1049)
+
     def subsystem(self, units, **changes) -> "Scenario":
         """The same scenario with only ``units`` (their start values kept) and ``changes``;
         a new ``step_deg`` without ``slow_step_deg`` steps the slow units with it."""

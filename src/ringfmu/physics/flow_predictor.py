@@ -91,16 +91,30 @@ class FlowPredictor:
         self.base_fields = torch.as_tensor(np.asarray(data["base_fields"]), dtype=torch.float32)
         self.max_ratio = float(data["max_ratio"])
         self.metrics = data.get("metrics", {})
+        # a net this small gains nothing from threads and would compete with the host's
+        torch.set_num_threads(1)
+        with torch.no_grad():  # the encoder sees only the base profiles: encode them once
+            self.latents = self.net.encoder(self.base_fields)
+        self._memo: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
 
     def in_design_space(self, params) -> bool:
         """True when every parameter and the pressure ratio lie inside the trained ranges."""
         p = np.asarray(params, dtype=float)
         return bool(np.all(p >= self.lo) and np.all(p <= self.hi) and p[-2] <= self.max_ratio * p[-1])
 
+    #: predictions kept for exactly repeated parameters (a periodic cycle replayed)
+    MEMO_SIZE = 4096
+
     def predict(self, params) -> tuple[np.ndarray, np.ndarray]:
         """Normalised (qx, qy) fields, each (NY, NX), for one parameter vector."""
+        key = np.asarray(params, dtype=float).tobytes()
+        if key in self._memo:
+            return self._memo[key]
         x = torch.as_tensor(normalise(params, self.lo, self.hi)[None], dtype=torch.float32)
-        base = self.base_fields[nearest_base(params, self.base_params, self.lo, self.hi)][None]
+        z = self.latents[nearest_base(params, self.base_params, self.lo, self.hi)][None]
         with torch.no_grad():
-            out = self.net(base, x)[0].numpy().astype(float)
-        return out[0], out[1]
+            out = self.net.decoder(z * self.net.fc(x).view(-1, *LATENT))[0].numpy().astype(float)
+        if len(self._memo) >= self.MEMO_SIZE:
+            self._memo.pop(next(iter(self._memo)))
+        self._memo[key] = result = (out[0], out[1])
+        return result

@@ -1,0 +1,45 @@
+"""Ring-gap arrangements to sweep: the second and oil control ring gaps around the bore
+relative to the top ring gap, on a grid, finer near the alignments where seed 000 §4.4
+finds the interesting cases (the oil control ring gap within 4 deg of the second ring
+gap, or of the top ring gap's vortex)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True, order=True)
+class Arrangement:
+    """Gap positions [deg, 0-360) of the top, second and oil control ring."""
+
+    phi1: float
+    phi2: float
+    phi3: float
+
+    @property
+    def key(self) -> str:
+        return f"{self.phi1:g}_{self.phi2:g}_{self.phi3:g}"
+
+    def relative(self):
+        """Second and oil-ring gap positions from the top ring gap [deg, 0-360)."""
+        return (self.phi2 - self.phi1) % 360.0, (self.phi3 - self.phi1) % 360.0
+
+
+def _wrap(x):
+    return round(x % 360.0, 6)
+
+
+def grid(phi1=0.0, step=10.0, near=(2.0, 4.0)) -> list[Arrangement]:
+    """Every second-ring and oil-ring gap position on a ``step`` grid (the top ring gap at
+    phi1), plus oil-ring gaps ``near`` [deg] either side of the second ring gap and of the
+    top ring gap for each second-ring position.  Sorted, no duplicates."""
+    if not 0.0 < step <= 180.0 or 360.0 % step > 1e-9 and 360.0 % step < step - 1e-9:
+        raise ValueError(f"step = {step:g} deg must divide 360 deg; valid: a divisor of 360 in (0, 180]")
+    n = int(round(360.0 / step))
+    seconds = [_wrap(phi1 + i * step) for i in range(n)]
+    out = {Arrangement(_wrap(phi1), a, b) for a in seconds for b in seconds}
+    for a in seconds:
+        for d in near:
+            for sign in (-1.0, 1.0):
+                out.add(Arrangement(_wrap(phi1), a, _wrap(a + sign * d)))  # near the second gap
+                out.add(Arrangement(_wrap(phi1), a, _wrap(phi1 + sign * d)))  # near the top gap
+    return sorted(out)

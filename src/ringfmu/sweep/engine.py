@@ -1,0 +1,126 @@
+"""Running a sweep serially or on Dask: a LocalCluster of single-threaded worker
+processes by default (pythonfmu units share their worker's interpreter), or an existing
+cluster by its scheduler address.
+
+The FMU files travel to the workers once (scattered), are written and extracted once
+per worker and their instances reused with fmi2Reset (:mod:`.pool`).  Results are
+stored as they arrive (:mod:`.store`); finished arrangements are never recomputed; a
+failed task is retried (``retries``), then recorded as failed while the rest go on.
+"""
+from __future__ import annotations
+
+import hashlib
+import logging
+import tempfile
+from dataclasses import asdict
+from pathlib import Path
+
+from tqdm import tqdm
+
+from ..fmi.build import ensure_built
+from . import pool, report, stages
+from .store import Store
+
+_FILES: dict = {}  # digest of the FMU files -> their paths in this process
+
+
+def _materialize(blobs: dict) -> dict:
+    """The FMU files (name -> bytes) written once per process; name -> path."""
+    digest = hashlib.sha256(b"".join(blobs[n] for n in sorted(blobs))).hexdigest()
+    if digest not in _FILES:
+        folder = Path(tempfile.mkdtemp(prefix="ringfmu_fmus_"))
+        for name, data in blobs.items():
+            (folder / f"{name}.fmu").write_bytes(data)
+        _FILES[digest] = {name: folder / f"{name}.fmu" for name in blobs}
+    return _FILES[digest]
+
+
+def task(sc, settings, arr, driver, blobs) -> dict:
+    """One arrangement, where it runs (a worker or this process); a unit's error is
+    raised with what the unit logged."""
+    pool.take_log()
+    try:
+        return stages.arrangement(sc, settings, arr, driver, _materialize(blobs), opener=pool.opener)
+    except Exception as err:
+        raise RuntimeError(f"arrangement {arr.key}: {err}; " + " | ".join(pool.take_log())) from None
+
+
+def _postfix(rows, failed, base):
+    totals = [report.total(r, base) * stages.G_PER_H for r in rows]
+    rng = f"{min(totals):.3g}-{max(totals):.3g} g/h" if totals else "-"
+    return {"failed": failed, "LOC": rng}
+
+
+def run(sc, arrangements, folder, settings: stages.Settings, fmu_dir="fmus", workers=2,
+        scheduler=None, serial=False, retries=2, progress=True, limit=None) -> dict:
+    """Sweep ``arrangements``; returns the finished rows, this run's failures, the
+    baseline and how many arrangements this run took on (``computed``).
+
+    ``limit`` stops after that many new arrangements (a partial sweep, resumable).
+    """
+    paths = ensure_built(fmu_dir, set(stages.BASELINE) | set(stages.TRANSPORT))
+    blobs = {name: Path(p).read_bytes() for name, p in paths.items()}
+    meta = {"scenario": sc.path.name, "settings": asdict(settings)}
+    store = Store(folder, meta)
+    base = store.baseline()
+    if base is None:
+        base = stages.baseline(sc, settings, paths)
+        store.save_baseline(base)
+    done = store.results()
+    todo = [a for a in arrangements if a.key not in done][:limit]
+    rows = [done[a.key] for a in arrangements if a.key in done]
+    failed = []
+    bar = tqdm(total=len(arrangements), initial=len(rows), unit="arr", disable=not progress,
+               desc=f"sweep {sc.path.stem}")
+
+    def finished(arr, row=None, error=None):
+        if error is None:
+            store.add(row)
+            rows.append(row)
+        else:
+            store.fail(arr.key, error)
+            failed.append({"key": arr.key, "error": error})
+        bar.update(1)
+        bar.set_postfix(_postfix(rows, len(failed), base))
+
+    if serial:
+        for arr in todo:
+            for attempt in range(retries + 1):
+                try:
+                    row = task(sc, settings, arr, base["recording"], blobs)
+                    break
+                except Exception as err:  # retried, then recorded; the sweep goes on
+                    row, error = None, str(err)
+            finished(arr, row, None if row else error)
+    elif todo:
+        _distributed(sc, settings, todo, base, blobs, workers, scheduler, retries, finished)
+    bar.close()
+    return {"rows": rows, "failures": failed, "baseline": base, "computed": len(todo)}
+
+
+def _distributed(sc, settings, todo, base, blobs, workers, scheduler, retries, finished):
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if scheduler:
+        client = Client(scheduler)
+    else:
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               silence_logs=logging.ERROR, dashboard_address=None)
+        client = Client(cluster)
+    try:
+        blobs_f = client.scatter(blobs, broadcast=True)
+        driver_f = client.scatter(base["recording"], broadcast=True)
+        futures = {client.submit(task, sc, settings, arr, driver_f, blobs_f, retries=retries,
+                                 pure=False, key=f"arrangement-{arr.key}"): arr for arr in todo}
+        for fut in as_completed(futures):
+            arr = futures[fut]
+            if fut.status == "finished":
+                finished(arr, fut.result())
+            else:
+                exc = fut.exception()
+                finished(arr, error=f"{type(exc).__name__}: {exc}")
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()

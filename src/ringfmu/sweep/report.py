@@ -1,0 +1,90 @@
+"""The LOC range of a sweep (the analogue of seed 000 Tables 1-2) and polar scatter plots
+of the top ring's scraping against the gap positions (the analogue of Fig. 17)."""
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .stages import G_PER_H
+
+MECHANISMS = ("up_scraping", "reverse_flow", "vaporization")
+
+
+def total(row, base) -> float:
+    """LOC of one arrangement, all mechanisms [kg/s]."""
+    return row["up_scraping"] + row["reverse_flow"] + base["vaporization"]
+
+
+def _mechanism(row, base, name):
+    return base["vaporization"] if name == "vaporization" else row[name]
+
+
+def ranges(rows, base, sc) -> list[dict]:
+    """Per mechanism and for the total: least and most LOC over the arrangements, in g/h
+    and g/kWh of indicated power, with the arrangement that gives each."""
+    power_kw = base["imep"] * sc.displacement * sc.speed / (4.0 * math.pi) / 1e3
+    out = []
+    for name in (*MECHANISMS, "total"):
+        values = [total(r, base) if name == "total" else _mechanism(r, base, name) for r in rows]
+        lo, hi = int(np.argmin(values)), int(np.argmax(values))
+        out.append({"mechanism": name,
+                    "min [g/h]": values[lo] * G_PER_H, "max [g/h]": values[hi] * G_PER_H,
+                    "min [g/kWh]": values[lo] * G_PER_H / power_kw,
+                    "max [g/kWh]": values[hi] * G_PER_H / power_kw,
+                    "min at": rows[lo]["key"], "max at": rows[hi]["key"]})
+    return out
+
+
+def write_ranges(table, path) -> Path:
+    path = Path(path)
+    with path.open("w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(table[0]))
+        w.writeheader()
+        w.writerows(table)
+    return path
+
+
+def write_rows(rows, path) -> Path:
+    """Every arrangement: gaps [deg], LOC and scraping [g/h], friction [W]."""
+    path = Path(path)
+    rate = ("up_scraping", "down_scraping", "to_land2", "reverse_flow")
+    with path.open("w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["phi1 [deg]", "phi2 [deg]", "phi3 [deg]", *(f"{k} [g/h]" for k in rate),
+                    "P_fric1 [W]", "P_fric2 [W]", "P_fric3 [W]", "transport [-]"])
+        for r in sorted(rows, key=lambda r: (r["phi1"], r["phi2"], r["phi3"])):
+            w.writerow([r["phi1"], r["phi2"], r["phi3"], *(r[k] * G_PER_H for k in rate),
+                        r["P_fric1"], r["P_fric2"], r["P_fric3"], int(r["transport"])])
+    return path
+
+
+def plot_scraping(rows, path, title="") -> Path:
+    """Polar scatter: angle = oil control ring gap, radius = second ring gap (both from the
+    top ring gap); dot size and colour = the top ring's up-scraping (left) and the oil it
+    puts onto the second land (right)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rel2 = np.array([(r["phi2"] - r["phi1"]) % 360.0 for r in rows])
+    rel3 = np.radians([(r["phi3"] - r["phi1"]) % 360.0 for r in rows])
+    fig, axes = plt.subplots(1, 2, subplot_kw={"projection": "polar"}, figsize=(11, 5.2))
+    for ax, key, label in zip(axes, ("up_scraping", "to_land2"),
+                              ("top ring up-scraping", "top ring down-scraping onto land 2")):
+        v = np.array([r[key] for r in rows]) * G_PER_H
+        size = 4.0 + 80.0 * v / v.max() if v.max() > 0 else np.full(len(v), 4.0)
+        sc = ax.scatter(rel3, rel2, s=size, c=v, cmap="viridis")
+        ax.set_title(f"{label} [g/h]", fontsize=10)
+        ax.set_rlim(0, 360)
+        ax.set_xlabel("oil ring gap angle from the top ring gap; radius: second ring gap [deg]",
+                      fontsize=8)
+        fig.colorbar(sc, ax=ax, shrink=0.7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return Path(path)

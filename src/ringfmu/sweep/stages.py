@@ -1,0 +1,97 @@
+"""The staged procedure of seed 000 §4.4, each stage a co-simulation through FMI.
+
+A. *Baseline* (once): the gas and ring system with the scenario's gaps, until the liner
+   film has settled; its last cycle of crank, cylinder and gas network outputs is
+   recorded.  None of those depends on where the gaps sit (the gas network is lumped
+   around the bore, the rings' axial motion is one-dimensional), nor does the liner
+   vaporization for a given top ring gap (its vortex sector turns with the ring).
+B. *Scraping* (every arrangement): ring dynamics and ring-liner lubrication with the
+   arrangement's gaps, driven by the recorded cycle: the conformability at the oil
+   control ring gap sets the streak's scraping; top ring up-scraping (LOC) and the oil it
+   puts onto the second land.
+C. *Oil transport* (only where that supply exceeds a threshold, seed 000: 1 g/h): the
+   second land driven by the recorded gas flows and this arrangement's supply and ring
+   lift, until it settles: LOC by reverse gas flow up the top ring gap.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+from ..master import cosim
+
+DRIVERS = ("CrankKinematics", "EngineCycle", "GasNetwork")
+BASELINE = (*DRIVERS, "RingDynamics", "RingLinerLubrication", "LinerVaporization")
+SCRAPING = ("RingDynamics", "RingLinerLubrication")
+TRANSPORT = ("OilTransport",)
+G_PER_H = 3.6e6  # kg/s -> g/h
+
+
+@dataclass(frozen=True)
+class Settings:
+    """How much of each stage a sweep runs."""
+
+    step_deg: float = 0.5  # communication step of every stage
+    baseline_cycles: int = 2
+    scraping_cycles: int = 2  # the streak is laid in the first, scraped in the second
+    threshold: float = 1.0 / G_PER_H  # supply to the second land that calls stage C [kg/s]
+    transport_cycles: int = 200  # seed 000: equilibrium takes many cycles
+    transport_step_deg: float = 2.0
+
+    def __post_init__(self):
+        for name in ("baseline_cycles", "scraping_cycles", "transport_cycles"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"{name} = {getattr(self, name)} must be >= 1")
+        if not self.step_deg > 0.0 or (720.0 / self.step_deg) % 1 > 1e-9:
+            raise ValueError(f"step_deg = {self.step_deg:g} must divide 720 deg into whole steps")
+
+
+def baseline(sc, settings: Settings, paths, opener=None) -> dict:
+    """Stage A: the recorded driver cycle and what does not depend on the arrangement."""
+    sub = sc.subsystem(BASELINE, step_deg=settings.step_deg)
+    res = cosim.run(sub, cycles=settings.baseline_cycles, progress=False, trace_cycles=0,
+                    opener=opener, record=DRIVERS, paths=paths)
+    last = res["cycles"][-1]
+    return {"recording": res["recording"],
+            "vaporization": last["LinerVaporization.mdot_vap"],
+            "imep": last["EngineCycle.imep@end"],
+            "blowby": last["GasNetwork.blowby"]}
+
+
+def _with(sub, unit, values):
+    """The subsystem with more start values for one unit (the scenario's stay untouched)."""
+    starts = {u: dict(v) for u, v in sub.start_values.items()}
+    starts[unit].update(values)
+    return replace(sub, start_values=starts)
+
+
+def _merged(a: cosim.Recording, b: cosim.Recording) -> cosim.Recording:
+    return cosim.Recording({**a.keys, **b.keys}, [{**x, **y} for x, y in zip(a.steps, b.steps)],
+                           a.step_deg)
+
+
+def arrangement(sc, settings: Settings, arr, driver: cosim.Recording, paths, opener=None) -> dict:
+    """Stages B and C for one arrangement: LOC by mechanism [kg/s] and what led to it."""
+    t0 = time.perf_counter()
+    gaps = {f"phi_gap{i}": phi for i, phi in enumerate((arr.phi1, arr.phi2, arr.phi3), start=1)}
+    sub = _with(sc.subsystem(SCRAPING, step_deg=settings.step_deg), "RingDynamics", gaps)
+    res = cosim.run(sub, cycles=settings.scraping_cycles, progress=False, trace_cycles=0,
+                    opener=opener, driver=driver, record=SCRAPING, paths=paths)
+    last = res["cycles"][-1]
+    out = {"key": arr.key, "phi1": arr.phi1, "phi2": arr.phi2, "phi3": arr.phi3,
+           "up_scraping": last["RingLinerLubrication.mdot_up_scrape1"],
+           "down_scraping": last["RingLinerLubrication.mdot_down_scrape1"],
+           "to_land2": last["RingLinerLubrication.mdot_to_land2"],
+           **{f"P_fric{i}": last[f"RingLinerLubrication.P_fric{i}"] for i in (1, 2, 3)},
+           "reverse_flow": 0.0, "transport": False}
+    if out["to_land2"] > settings.threshold:
+        sub = _with(sc.subsystem(TRANSPORT, step_deg=settings.step_deg,
+                                 slow_step_deg=settings.transport_step_deg), "OilTransport",
+                    {"phi_gap1": arr.phi1, "phi_gap2": arr.phi2, "phi_supply": arr.phi3})
+        res = cosim.run(sub, cycles=settings.transport_cycles, progress=False, trace_cycles=0,
+                        opener=opener, driver=_merged(driver, res["recording"]), paths=paths)
+        last = res["cycles"][-1]
+        out.update(reverse_flow=last["OilTransport.mdot_loc_gap1"],
+                   oil_land2=last["OilTransport.m_oil_land2@end"], transport=True)
+    out["seconds"] = time.perf_counter() - t0
+    return out

@@ -1,0 +1,67 @@
+"""Sweep results on disk as they arrive: one JSON line per finished arrangement (or per
+failure), flushed and synced, so an interrupted sweep resumes where it stopped; the
+baseline stage beside it."""
+from __future__ import annotations
+
+import json
+import os
+import pickle
+from pathlib import Path
+
+
+class Store:
+    """``results.jsonl`` (arrangements), ``failures.jsonl``, ``baseline.pkl`` in a folder."""
+
+    def __init__(self, folder, meta: dict):
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        meta_path = self.folder / "sweep.json"
+        if meta_path.exists():
+            old = json.loads(meta_path.read_text())
+            if old != meta:
+                raise ValueError(f"{self.folder} holds a sweep with other settings ({old}); "
+                                 f"use another --out or remove it to start anew")
+        else:
+            meta_path.write_text(json.dumps(meta, indent=1))
+        self.results_path = self.folder / "results.jsonl"
+        self.failures_path = self.folder / "failures.jsonl"
+        self.baseline_path = self.folder / "baseline.pkl"
+
+    def results(self) -> dict:
+        """Finished arrangements by key (a line cut off by a crash is ignored)."""
+        out = {}
+        if self.results_path.exists():
+            for line in self.results_path.read_text().splitlines():
+                try:
+                    row = json.loads(line)
+                except json.JSONDecodeError:
+                    continue
+                out[row["key"]] = row
+        return out
+
+    def failures(self) -> list:
+        if not self.failures_path.exists():
+            return []
+        return [json.loads(line) for line in self.failures_path.read_text().splitlines() if line]
+
+    def _append(self, path, row):
+        with path.open("a") as f:
+            f.write(json.dumps(row) + "\n")
+            f.flush()
+            os.fsync(f.fileno())
+
+    def add(self, row):
+        self._append(self.results_path, row)
+
+    def fail(self, key, error: str):
+        self._append(self.failures_path, {"key": key, "error": error})
+
+    def baseline(self):
+        if self.baseline_path.exists():
+            return pickle.loads(self.baseline_path.read_bytes())
+        return None
+
+    def save_baseline(self, base):
+        tmp = self.baseline_path.with_suffix(".tmp")
+        tmp.write_bytes(pickle.dumps(base))
+        tmp.replace(self.baseline_path)

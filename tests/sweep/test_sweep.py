@@ -1,0 +1,114 @@
+"""The gap-arrangement sweep: serial == Dask, a killed worker loses nothing, a resumed
+sweep recomputes nothing finished, a bad arrangement fails alone."""
+import json
+import os
+import shutil
+import threading
+import time
+
+import pytest
+
+from ringfmu.master import scenario
+from ringfmu.sweep import arrangements, engine, report, stages
+
+SCENARIO = scenario.load(scenario.__file__.rsplit("/src/", 1)[0] + "/scenarios/isuzu_4jj1_2000rpm.toml")
+# coarse, so that the tests run in seconds; every stage runs (threshold 0)
+SETTINGS = stages.Settings(step_deg=8.0, baseline_cycles=1, scraping_cycles=1, threshold=0.0,
+                           transport_cycles=1, transport_step_deg=8.0)
+ARRS = [arrangements.Arrangement(0.0, a, b) for a, b in ((120, 240), (120, 122), (0, 0), (240, 2))]
+
+
+def _lines(folder):
+    return [json.loads(line) for line in (folder / "results.jsonl").read_text().splitlines()]
+
+
+@pytest.fixture(scope="module")
+def serial(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("serial")
+    return folder, engine.run(SCENARIO, ARRS, folder, SETTINGS, serial=True, progress=False)
+
+
+def _seeded(tmp_path, serial_folder):
+    """A sweep folder with the serial run's baseline (stage A is deterministic)."""
+    for name in ("sweep.json", "baseline.pkl"):
+        shutil.copy(serial_folder / name, tmp_path / name)
+    return tmp_path
+
+
+def test_grid_has_the_step_grid_and_the_points_near_alignment():
+    g = arrangements.grid(0.0, 10.0)
+    assert len({(a.phi2, a.phi3) for a in g if a.phi2 % 10 == 0 and a.phi3 % 10 == 0}) == 36 * 36
+    assert arrangements.Arrangement(0.0, 120.0, 124.0) in g and arrangements.Arrangement(0.0, 120.0, 358.0) in g
+    assert len(arrangements.grid(0.0, 10.0, near=())) == 1296
+    with pytest.raises(ValueError, match="step = 7"):
+        arrangements.grid(0.0, 7.0)
+
+
+def test_gap_arrangement_changes_the_streak_scraping(serial):
+    _, res = serial
+    rows = {r["key"]: r for r in res["rows"]}
+    assert len(rows) == len(ARRS) and not res["failures"]
+    # bore distortion: the oil ring gap near the second ring gap changes what passes the rings
+    assert rows["0_120_122"]["to_land2"] != pytest.approx(rows["0_120_240"]["to_land2"], rel=1e-3)
+    assert all(r["transport"] for r in rows.values())
+    table = {t["mechanism"]: t for t in report.ranges(res["rows"], res["baseline"], SCENARIO)}
+    assert table["total"]["min [g/h]"] <= table["total"]["max [g/h]"]
+    assert table["vaporization"]["min [g/h]"] == table["vaporization"]["max [g/h]"] > 0.0
+
+
+def test_two_dask_workers_give_the_serial_result(serial, tmp_path):
+    folder, ref = serial
+    res = engine.run(SCENARIO, ARRS, _seeded(tmp_path, folder), SETTINGS, workers=2, progress=False)
+    got = {r["key"]: r for r in res["rows"]}
+    for row in ref["rows"]:
+        for k in ("up_scraping", "down_scraping", "to_land2", "reverse_flow", "P_fric1"):
+            # the same FMUs and inputs; Dask's workers run BLAS single-threaded: round-off only
+            assert got[row["key"]][k] == pytest.approx(row[k], rel=1e-9, abs=1e-18)
+
+
+def test_a_resumed_sweep_recomputes_nothing_finished(serial, tmp_path):
+    folder, _ = serial
+    out = _seeded(tmp_path, folder)
+    first = engine.run(SCENARIO, ARRS, out, SETTINGS, serial=True, progress=False, limit=2)
+    assert first["computed"] == 2 and len(_lines(out)) == 2
+    second = engine.run(SCENARIO, ARRS, out, SETTINGS, serial=True, progress=False)
+    assert second["computed"] == len(ARRS) - 2
+    keys = [r["key"] for r in _lines(out)]
+    assert sorted(keys) == sorted(a.key for a in ARRS)  # each exactly once
+    assert _lines(out)[:2] == [r for r in first["rows"]]  # finished rows untouched
+
+
+def test_a_bad_arrangement_fails_alone_and_is_reported(serial, tmp_path):
+    folder, _ = serial
+    bad = arrangements.Arrangement(0.0, 1000.0, 0.0)  # phi_gap2 outside its range
+    res = engine.run(SCENARIO, [ARRS[0], bad], _seeded(tmp_path, folder), SETTINGS, serial=True,
+                     progress=False, retries=1)
+    assert [r["key"] for r in res["rows"]] == [ARRS[0].key]
+    assert len(res["failures"]) == 1 and "phi_gap2" in res["failures"][0]["error"]
+
+
+def test_killing_a_worker_mid_sweep_still_completes_every_arrangement(serial, tmp_path):
+    from dask.distributed import Client, LocalCluster
+
+    folder, _ = serial
+    out = _seeded(tmp_path, folder)
+    arrs = ARRS + [arrangements.Arrangement(0.0, a, 60.0) for a in (30, 60, 90, 150)]
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        pids = list(Client(cluster).run(os.getpid).values())
+
+        def kill_one_after_the_first_result():
+            deadline = time.time() + 300
+            while time.time() < deadline:
+                path = out / "results.jsonl"
+                if path.exists() and path.read_text().strip():
+                    os.kill(pids[0], 9)
+                    return
+                time.sleep(0.05)
+
+        killer = threading.Thread(target=kill_one_after_the_first_result)
+        killer.start()
+        res = engine.run(SCENARIO, arrs, out, SETTINGS, scheduler=cluster.scheduler_address,
+                         progress=False)
+        killer.join()
+    keys = [r["key"] for r in _lines(out)]
+    assert sorted(keys) == sorted(a.key for a in arrs), res["failures"]
