@@ -18,8 +18,11 @@ def test_simulated_alone_matches_reference(fmu_dir, name):
     result = simulate(name, fmu_dir)
     ref = read_reference(name)
     assert set(result.dtype.names) == set(ref)
+    masses = [np.abs(v).max() for c, v in ref.items() if c.startswith("m_") and "balance" not in c]
     for col, expected in ref.items():
         scale = max(np.abs(expected).max(), 1e-30)
+        if "balance" in col:  # round-off of the masses it balances: compare at their scale
+            scale = max(masses)
         np.testing.assert_allclose(result[col], expected, rtol=1e-7, atol=1e-9 * scale,
                                    err_msg=f"{name}.{col}")
 

@@ -24,10 +24,11 @@ gap sits at ``gap_angle``.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import lru_cache
 
 import numpy as np
-from scipy.linalg import solve_triangular
+from scipy.linalg import cho_solve, solve_triangular
 from scipy.optimize import lsq_linear
 
 _GAUSS_X, _GAUSS_W = np.polynomial.legendre.leggauss(4)
@@ -85,6 +86,56 @@ def _hermite(xi, length):
     return N, d2
 
 
+@lru_cache(maxsize=64)
+def _assembled(ring: BeamRing):
+    """Stiffness (plain, regularized, its Cholesky factor), nodal load shares and the
+    free shape of a ring, gap at 0 (read-only arrays)."""
+    n = ring.n_elements
+    length = 2.0 * math.pi / n
+    s = np.arange(n + 1) * length
+    ndof = 2 * (n + 1)
+    K = np.zeros((ndof, ndof))
+    c = ring.bending_stiffness / ring.radius**3
+    for e in range(n):
+        dofs = slice(2 * e, 2 * e + 4)
+        ke = np.zeros((4, 4))
+        for x, w in zip(_GAUSS_X, _GAUSS_W):
+            N, d2 = _hermite(0.5 * (x + 1.0), length)
+            b = d2 + N
+            ke += c * np.outer(b, b) * 0.5 * w * length
+        K[dofs, dofs] += ke
+    u_dofs = np.arange(0, ndof, 2)
+    # line loads act on the outer face and are lumped on the nodes' displacement dofs
+    # (contact is enforced at the nodes, so a lumped load keeps a round bore exactly round)
+    share = np.full(n + 1, length * 0.5 * ring.bore)
+    share[[0, -1]] *= 0.5
+    f_unit = np.zeros(ndof)
+    f_unit[u_dofs] = share
+    # the two in-plane translations (u = cos, sin) have no bending energy; a very
+    # soft spring on every node (1e-9 of the bending scale) removes the singularity
+    reg = 1e-9 * c * length
+    K_reg = K + reg * np.diag(np.tile([1.0, 0.0], n + 1))
+    chol = np.linalg.cholesky(K_reg).T  # upper R with K_reg = R^T R
+    # free shape: K u_free = nominal load, translation-free (symmetric about the back);
+    # the soft springs only pick the translation, which is projected out
+    u = cho_solve((chol, False), ring.nominal_load * f_unit)
+    u = _without_translation(u, s - math.pi, u_dofs)
+    out = (K, K_reg, chol, share, f_unit, reg, u)
+    for a in out:
+        if isinstance(a, np.ndarray):
+            a.setflags(write=False)
+    return out
+
+
+def _without_translation(u, s, u_dofs):
+    """Project out u = a cos(s) + b sin(s) (s from the back) from the nodal displacements."""
+    basis = np.zeros((len(u), 2))
+    basis[u_dofs, 0], basis[u_dofs + 1, 0] = np.cos(s), -np.sin(s)
+    basis[u_dofs, 1], basis[u_dofs + 1, 1] = np.sin(s), np.cos(s)
+    coef = np.linalg.lstsq(basis[u_dofs], u[u_dofs], rcond=None)[0]
+    return u - basis @ coef
+
+
 class RingModel:
     """Assembled curved-beam model of one ring (nodes from gap end to gap end)."""
 
@@ -95,42 +146,14 @@ class RingModel:
         # node k at local angle s_k = k * L from the gap end; bore angle = gap + s
         self.s = np.arange(n + 1) * self.length
         self.phi = (ring.gap_angle + self.s) % (2.0 * math.pi)
-        ndof = 2 * (n + 1)
-        K = np.zeros((ndof, ndof))
-        c = ring.bending_stiffness / ring.radius**3
-        for e in range(n):
-            dofs = slice(2 * e, 2 * e + 4)
-            ke = np.zeros((4, 4))
-            for x, w in zip(_GAUSS_X, _GAUSS_W):
-                N, d2 = _hermite(0.5 * (x + 1.0), self.length)
-                b = d2 + N
-                ke += c * np.outer(b, b) * 0.5 * w * self.length
-            K[dofs, dofs] += ke
-        self.K = K
-        self.u_dofs = np.arange(0, ndof, 2)
-        # line loads act on the outer face and are lumped on the nodes' displacement dofs
-        # (contact is enforced at the nodes, so a lumped load keeps a round bore exactly round)
-        self.share = np.full(n + 1, self.length * 0.5 * ring.bore)
-        self.share[[0, -1]] *= 0.5
-        self.f_unit = np.zeros(ndof)
-        self.f_unit[self.u_dofs] = self.share
-        # the two in-plane translations (u = cos, sin) have no bending energy; a very
-        # soft spring on every node (1e-9 of the bending scale) removes the singularity
-        self._reg = 1e-9 * c * self.length
-        self.K_reg = K + self._reg * np.diag(np.tile([1.0, 0.0], n + 1))
-        self._chol = np.linalg.cholesky(self.K_reg).T  # upper R with K_reg = R^T R
-        # free shape: K u_free = nominal load, translation-free (symmetric about the back)
-        self.u_free = np.linalg.lstsq(K, ring.nominal_load * self.f_unit, rcond=None)[0]
-        self.u_free = self._remove_translation(self.u_free)
+        self.u_dofs = np.arange(0, 2 * (n + 1), 2)
+        # the stiffness does not depend on where the gap sits: shared between rings alike
+        self.K, self.K_reg, self._chol, self.share, self.f_unit, self._reg, self.u_free = (
+            _assembled(replace(ring, gap_angle=0.0)))
 
     def _remove_translation(self, u):
         """Project out u = a cos(s - pi) + b sin(s - pi) from the nodal displacements."""
-        s = self.s - math.pi
-        basis = np.zeros((len(u), 2))
-        basis[self.u_dofs, 0], basis[self.u_dofs + 1, 0] = np.cos(s), -np.sin(s)
-        basis[self.u_dofs, 1], basis[self.u_dofs + 1, 1] = np.sin(s), np.cos(s)
-        coef = np.linalg.lstsq(basis[self.u_dofs], u[self.u_dofs], rcond=None)[0]
-        return u - basis @ coef
+        return _without_translation(u, self.s - math.pi, self.u_dofs)
 
     def free_gap_increase(self) -> float:
         """Opening of the gap from the closed to the free shape, integral of u_free dphi

@@ -1,0 +1,62 @@
+"""Throughput of the gap-arrangement sweep on 1 and 2 Dask workers, measured in one run,
+and the wall time of the full default sweep extrapolated from it.
+
+    python benchmarks/bench_sweep.py [--n 8] [--step DEG]
+
+The baseline (stage A) is computed once and shared; each measurement sweeps the same n
+arrangements of the default grid into a fresh folder (cluster start-up included).
+"""
+from __future__ import annotations
+
+import argparse
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+from ringfmu.master import scenario  # noqa: E402
+from ringfmu.sweep import arrangements, engine, stages  # noqa: E402
+
+DEFAULT = ROOT / "scenarios" / "isuzu_4jj1_2000rpm.toml"
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--n", type=int, default=8, help="arrangements per measurement")
+    ap.add_argument("--step", type=float, default=None, help="communication step [deg]")
+    args = ap.parse_args()
+    sc = scenario.load(DEFAULT)
+    settings = stages.Settings(step_deg=args.step or sc.step_deg)
+    full = arrangements.grid(0.0, 10.0)
+    plain = len(arrangements.grid(0.0, 10.0, near=()))
+    # spread over the grid, including points near alignment
+    picks = full[:: max(1, len(full) // args.n)][: args.n]
+    work = Path(tempfile.mkdtemp(prefix="bench_sweep_"))
+    t0 = time.perf_counter()
+    engine.run(sc, picks[:1], work / "seed", settings, serial=True, progress=False)
+    t_base = time.perf_counter() - t0
+    rates = {}
+    for workers in (1, 2):
+        folder = work / f"w{workers}"
+        folder.mkdir()
+        for name in ("sweep.json", "baseline.pkl"):
+            shutil.copy(work / "seed" / name, folder / name)
+        t0 = time.perf_counter()
+        res = engine.run(sc, picks, folder, settings, workers=workers, progress=False)
+        dt = time.perf_counter() - t0
+        rates[workers] = len(res["rows"]) / dt * 60.0
+        print(f"{workers} worker(s): {len(res['rows'])} arrangements in {dt:.1f} s -> "
+              f"{rates[workers]:.2f} per minute ({len(res['failures'])} failed)")
+    print(f"baseline (once): {t_base:.0f} s at {settings.step_deg:g} deg; speed-up 2/1 workers "
+          f"{rates[2] / rates[1]:.2f}")
+    for n in (plain, len(full)):
+        print(f"  {n} arrangements on 2 workers: ~{n / rates[2]:.0f} min (+ baseline)")
+    shutil.rmtree(work, ignore_errors=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
