@@ -7,6 +7,7 @@ from pathlib import Path
 
 SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 DEFAULT = SCENARIOS / "isuzu_4jj1_2000rpm.toml"
+ENGINE_SYSTEM = SCENARIOS / "engine_system_isuzu.toml"
 
 
 def _build(args):
@@ -17,9 +18,12 @@ def _build(args):
     for path in paths.values():
         print(path)
     scenarios = [scenario.load(f) for f in sorted(SCENARIOS.glob("*.toml"), key=lambda f: f != DEFAULT)]
-    order = [u for u in scenario.DEFAULT_SYSTEM if u in paths] + [u for u in paths if u not in scenario.DEFAULT_SYSTEM]
-    print(ssp.write_ssp(Path(args.dest) / "RingPack.ssp", {u: paths[u] for u in order},
-                        scenario.CONNECTIONS, scenarios))
+    pack = [s for s in scenarios if set(s.units) <= set(scenario.DEFAULT_SYSTEM)]
+    print(ssp.write_ssp(Path(args.dest) / "RingPack.ssp", {u: paths[u] for u in scenario.DEFAULT_SYSTEM},
+                        scenario.CONNECTIONS, pack))
+    engine = scenario.load(ENGINE_SYSTEM)  # the ring pack in an engine: crankshaft and dynamometer
+    print(ssp.write_ssp(Path(args.dest) / "EngineSystem.ssp", {u: paths[u] for u in engine.units},
+                        scenario.CONNECTIONS, [engine]))
     return 0
 
 

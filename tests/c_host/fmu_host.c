@@ -1,8 +1,9 @@
 /* A plain C co-simulation host with no Python in it: loads an FMI 2.0 binary with
  * dlopen(RTLD_NOW | RTLD_LOCAL), as C importers do, and for `cycles` times
  * instantiates, initializes, takes `steps` steps of `h` seconds, reads one Real,
- * round-trips an FMU state and frees the instance.  Prints the Real read last, exits
- * 0 only when every call returned fmi2OK.
+ * round-trips an FMU state and frees the instance.  Prints the Real read last and the
+ * resident memory [kB] after the first tenth of the cycles and after the last; exits 0
+ * only when every call returned fmi2OK.
  *
  * usage: fmu_host BINARY RESOURCE_URI GUID STEPS H VR [CYCLES]
  */
@@ -21,6 +22,13 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
     vfprintf(stderr, message, args);
     fprintf(stderr, "\n");
     va_end(args);
+}
+
+static long resident_kb(void) {
+    long size = 0, resident = 0;
+    FILE *f = fopen("/proc/self/statm", "r");
+    if (f) { if (fscanf(f, "%ld %ld", &size, &resident) != 2) resident = 0; fclose(f); }
+    return resident * 4;  /* 4 kB pages */
 }
 
 #define LOAD(name)                                                                      \
@@ -42,7 +50,9 @@ int main(int argc, char **argv) {
     LOAD(fmi2Terminate) LOAD(fmi2FreeInstance)
     fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
     double value = 0.0;
+    long rss_early = 0;
     for (int k = 0; k < cycles; k++) {
+        if (k == cycles / 10) rss_early = resident_kb();
         fmi2Component c = fmi2Instantiate("host", fmi2CoSimulation, argv[3], argv[2], &cb,
                                           fmi2False, fmi2False);
         if (!c) { fprintf(stderr, "fmi2Instantiate returned NULL\n"); return 4; }
@@ -68,7 +78,7 @@ int main(int argc, char **argv) {
         CHECK(fmi2Terminate(c));
         fmi2FreeInstance(c);
     }
-    printf("%.17g\n", value);
+    printf("%.17g %ld %ld\n", value, rss_early, resident_kb());
     dlclose(lib);
     return 0;
 }

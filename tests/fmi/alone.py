@@ -102,8 +102,21 @@ def _cylinder_gas():
                            ("x_p", float)])
 
 
+def _crank_loads():
+    """One cycle at 1 deg: the diesel cylinder pressure and the piston velocity at 2000 rpm,
+    80 W of ring friction."""
+    from ringfmu.physics import kinematics as k
+
+    cyl = _cylinder_pressure()[:721]
+    geom = k.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
+    v = k.piston_motion(geom, np.radians(np.arange(0.0, 721.0)), 2000 * np.pi / 30)[1]
+    return np.array(list(zip(cyl["time"], cyl["p_cyl"], v, np.full(721, 80.0))),
+                    dtype=[("time", float), ("p_cyl", float), ("v_p", float), ("P_fric1", float)])
+
+
 #: unit -> keyword arguments of simulate_fmu
 CASES = {
+    "Crankshaft": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_crank_loads()),
     "CrankKinematics": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720),
     "EngineCycle": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_theta_ramp()),
     "GasNetwork": dict(stop_time=2 * CYCLE_S, output_interval=CYCLE_S / 720,

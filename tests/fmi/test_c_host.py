@@ -41,13 +41,13 @@ def _run(host_exe, fmu, workdir, steps, h, var, cycles=1):
                                        ("GasNetwork", "p_land2"), ("RingDynamics", "F_radial1"),
                                        ("RingLinerLubrication", "m_balance"),
                                        ("OilTransport", "m_oil_land2"),
-                                       ("LinerVaporization", "m_vap")])
+                                       ("LinerVaporization", "m_vap"), ("Crankshaft", "omega")])
 def test_plain_c_host_loads_steps_and_frees_every_unit(host_exe, fmu_dir, tmp_path, name, var):
     assert set(UNITS) == {"CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics",
-                          "RingLinerLubrication", "OilTransport", "LinerVaporization"}
+                          "RingLinerLubrication", "OilTransport", "LinerVaporization", "Crankshaft"}
     proc = _run(host_exe, fmu_dir / f"{name}.fmu", tmp_path, 120, 1.0 / 12000.0, var, cycles=3)
     assert proc.returncode == 0, proc.stderr
-    value = float(proc.stdout)
+    value = float(proc.stdout.split()[0])
     if name == "CrankKinematics":  # 120 steps of 1 deg at 2000 rpm
         assert value == pytest.approx(120.0, abs=1e-9)
     elif name == "GasNetwork":  # default inputs: 1 bar everywhere stays 1 bar (to tolerance)
@@ -59,5 +59,18 @@ def test_plain_c_host_loads_steps_and_frees_every_unit(host_exe, fmu_dir, tmp_pa
             0.0181 + 1.05 * 0.1049 + 2e-3 - 1e-4), rel=0.01)
     elif name in ("OilTransport", "LinerVaporization"):  # no oil yet / the piston stays at TDC
         assert value == 0.0
+    elif name == "Crankshaft":  # no gas, no friction: the dynamometer brakes toward its
+        # equilibrium omega_ref - T0 / K (first-order lag J / K; implicit Euler, 1st order)
+        t, lag = 120 / 12000.0, 0.3 / 200.0
+        exact = 2000 * math.pi / 30 - 102.0 / 200.0 * (1.0 - math.exp(-t / lag))
+        assert value == pytest.approx(exact, abs=0.03 * 102.0 / 200.0)
     else:
         assert math.isfinite(value) and 10e5 < value < 40e5
+
+
+@pytest.mark.parametrize("name, var", [("CrankKinematics", "theta"), ("Crankshaft", "omega")])
+def test_a_hundred_instantiate_free_cycles_do_not_grow_memory(host_exe, fmu_dir, tmp_path, name, var):
+    proc = _run(host_exe, fmu_dir / f"{name}.fmu", tmp_path, 10, 1.0 / 12000.0, var, cycles=100)
+    assert proc.returncode == 0, proc.stderr
+    _, early, late = (float(x) for x in proc.stdout.split())
+    assert late - early < 2048, f"resident memory grew from {early:.0f} to {late:.0f} kB"

@@ -61,3 +61,13 @@ def test_liner_vaporization_reference_conserves_oil_and_evaporates_in_the_open()
                                              [310.6, 338.65, 366.71, 394.76, 450.87, 506.97])
     y = ref["y_ocr1"][1:]
     assert y.max() <= fresh_mass_share * (1 + 1e-4) and y.min() < fresh_mass_share * (1 - 2e-3)
+
+
+def test_crankshaft_reference_balances_the_kinetic_energy():
+    """Gas work - friction work - dynamometer work = change of kinetic energy (exact for
+    the scheme), and the speed stays within 5 % of the held 2000 rpm (one cylinder firing)."""
+    ref = read_reference("Crankshaft")
+    work = ref["W_gas"] - ref["W_fric"] - ref["W_load"]
+    np.testing.assert_allclose(ref["E_kin"] - ref["E_kin"][0], work, rtol=0, atol=1e-9 * ref["E_kin"][0])
+    assert np.abs(ref["omega"] / (2000 * np.pi / 30) - 1).max() < 0.05
+    assert ref["W_fric"][-1] == pytest.approx(80.0 * 0.06, rel=0.02)  # 80 W for one cycle

@@ -1,5 +1,6 @@
 """The units ringfmu ships, by model identifier."""
 from .slaves.crank_kinematics import CrankKinematics
+from .slaves.crankshaft import Crankshaft
 from .slaves.engine_cycle import EngineCycle
 from .slaves.gas_network import GasNetwork
 from .slaves.liner_vaporization import LinerVaporization
@@ -9,4 +10,4 @@ from .slaves.ring_liner_lubrication import RingLinerLubrication
 
 UNITS = {cls.__name__: cls for cls in (CrankKinematics, EngineCycle, GasNetwork, RingDynamics,
                                        RingLinerLubrication, OilTransport,
-                                       LinerVaporization)}
+                                       LinerVaporization, Crankshaft)}

@@ -54,6 +54,12 @@ CONNECTIONS = (
     ("EngineCycle", "w_gas", "LinerVaporization", "w_gas"),
     ("CrankKinematics", "x_p", "LinerVaporization", "x_p"),
     *((("RingLinerLubrication", f"h_liner{k}", "LinerVaporization", f"h_liner{k}") for k in range(1, 9))),
+    # the engine around the ring pack (when a scenario includes the Crankshaft): the gas
+    # torque and the rings' friction set the speed the crank turns at
+    ("Crankshaft", "omega", "CrankKinematics", "omega"),
+    ("EngineCycle", "p_cyl", "Crankshaft", "p_cyl"),
+    ("CrankKinematics", "v_p", "Crankshaft", "v_p"),
+    *((("RingLinerLubrication", f"P_fric{i}", "Crankshaft", f"P_fric{i}") for i in (1, 2, 3))),
 )
 
 

@@ -1,0 +1,63 @@
+"""The engine system model in a third-party co-simulation engine: libcosim (Open
+Simulation Platform) loads the .ssp that ringfmu writes, applies its parameter sets,
+steps it, and agrees with our master on the same step.
+
+libcosim's fixed-step algorithm exchanges every connection after all units stepped
+(Jacobi), ours in coupling order (Gauss-Seidel): the second cycles agree to the
+tolerances below at 2 deg, blow-by least (it follows the ring lift, which either scheme
+hands to the gas network one step late, the Jacobi one also the pressures).
+"""
+import math
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from ringfmu.master import cosim, scenario, ssp
+
+ENGINE = Path(__file__).resolve().parents[2] / "scenarios" / "engine_system_isuzu.toml"
+#: output -> relative tolerance of the second cycle's mean
+TOLERANCE = {("Crankshaft", "omega"): 1e-3, ("Crankshaft", "T_fric"): 0.03,
+             ("RingLinerLubrication", "P_fric1"): 0.03, ("GasNetwork", "p_land2"): 0.02,
+             ("RingDynamics", "F_radial1"): 0.02, ("GasNetwork", "blowby"): 0.2}
+
+
+def _libcosim(folder, h, steps, watch):
+    from libcosimpy.CosimExecution import CosimExecution
+    from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+    from libcosimpy.CosimObserver import CosimObserver
+
+    log_output_level(CosimLogLevel.ERROR)
+    ex = CosimExecution.from_ssp_file(ssp_path=str(folder), step_size=int(round(h * 1e9)))
+    obs = CosimObserver.create_last_value()
+    ex.add_observer(obs)
+    refs = {}
+    for unit, out in watch:
+        i = ex.slave_index_from_instance_name(unit)
+        refs[(unit, out)] = (i, next(v.reference for v in ex.slave_variables(i) if v.name.decode() == out))
+    series = {k: [] for k in watch}
+    for _ in range(steps):
+        assert ex.step()
+        for k, (i, vr) in refs.items():
+            series[k].append(obs.last_real_values(i, [vr])[0])
+    return {k: np.array(v) for k, v in series.items()}
+
+
+def test_libcosim_runs_the_engine_system_ssp_and_agrees_with_our_master(fmu_dir, tmp_path):
+    sc = scenario.load(ENGINE).subsystem(scenario.load(ENGINE).units, step_deg=2.0)
+    path = ssp.write_ssp(tmp_path / "engine.ssp", {u: fmu_dir / f"{u}.fmu" for u in sc.units},
+                         sc.connections, [sc])
+    zipfile.ZipFile(path).extractall(tmp_path / "engine")
+    n = int(720 / sc.step_deg)
+    theirs = _libcosim(tmp_path / "engine", math.radians(sc.step_deg) / sc.speed, 2 * n, TOLERANCE)
+    ours = cosim.run(scenario.from_ssp(sc, path), fmu_dir=fmu_dir, cycles=2, progress=False)
+    for key, tol in TOLERANCE.items():
+        mine = ours["columns"][".".join(key)][1:]
+        assert theirs[key][n:].mean() == pytest.approx(mine[n:].mean(), rel=tol), key
+    # the crank's energy account closes in the coupled run: gas - friction - load = kinetic
+    end = ours["cycles"][-1]
+    work = end["Crankshaft.W_gas@end"] - end["Crankshaft.W_fric@end"] - end["Crankshaft.W_load@end"]
+    e0 = 0.5 * sc.start_values["Crankshaft"]["inertia"] * sc.start_values["Crankshaft"]["omega_ref"] ** 2
+    assert end["Crankshaft.E_kin@end"] - e0 == pytest.approx(work, abs=1e-9 * e0)
+    assert end["Crankshaft.W_fric@end"] > 0.0  # the ring friction brakes the crank
