@@ -119,6 +119,18 @@ def test_unreachable_peak_pressure_is_refused(cycle):
     assert any("p_max_target" in m for m in cycle.errors())
 
 
+def test_more_heat_than_the_trapped_air_can_release_is_refused(cycle):
+    # 95.4 mm x 104.9 mm at 1 bar, 300 K: about 0.8 g of air, 2.4 kJ at stoichiometry
+    _initialization_fails(cycle, "more heat than the trapped air can release", q_fuel=5000.0,
+                          p_intake=1e5, T_intake=300.0)
+    assert any("valid range q_fuel <=" in m for m in cycle.errors())
+
+
+def test_peak_pressure_beyond_stoichiometric_heat_is_refused(cycle):
+    _initialization_fails(cycle, "trapped air can release at stoichiometry", p_max_target=900e5,
+                          p_intake=1e5, T_intake=300.0)
+
+
 def test_groove_without_volume_behind_the_ring_fails_initialization(network):
     _initialization_fails(network, "groove_depth1 = 0.001 m leaves no volume behind ring 1",
                           groove_depth1=1e-3)  # ring 1 is 3.4 mm wide

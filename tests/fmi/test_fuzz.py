@@ -4,8 +4,11 @@ steps.  Every call ends with a valid FMI status (OK, or fmi2Error with a log mes
 never fmi2Fatal, a crash or a hang); a refused value's message names the variable; after
 an OK step no Real output is NaN or infinite.
 
-RINGFMU_FUZZ_CASES sets the cases per unit (default 1000).
+RINGFMU_FUZZ_CASES sets the cases per unit (default 1000); RINGFMU_FUZZ_REPORT names a
+JSON file that gets the counts (cases, calls, errors) per unit.
 """
+import collections
+import json
 import math
 import os
 
@@ -25,6 +28,15 @@ FMI_ERROR = 3
 #: test_bad_input
 SLOW = {"EngineCycle": {"p_max_target"}}
 NON_FINITE = (math.nan, math.inf, -math.inf)
+COUNTS = collections.defaultdict(collections.Counter)  # unit -> cases, calls, errors
+
+
+@pytest.fixture(scope="module", autouse=True)
+def report():
+    yield
+    if os.environ.get("RINGFMU_FUZZ_REPORT"):
+        with open(os.environ["RINGFMU_FUZZ_REPORT"], "w") as f:
+            json.dump(COUNTS, f, indent=1)
 
 
 @pytest.fixture(scope="module")
@@ -61,6 +73,8 @@ def _call(host, fn, *args):
     except FMICallException as err:
         status = err.status
     assert status in (0, FMI_ERROR), f"{fn.__name__} returned status {status}"
+    COUNTS[host.md.modelName]["calls"] += 1
+    COUNTS[host.md.modelName]["errors"] += status == FMI_ERROR
     errors = host.errors()
     if status == FMI_ERROR:
         assert errors, f"{fn.__name__} failed without a log message"
@@ -96,6 +110,7 @@ def test_fuzzed_parameters_inputs_and_steps_end_in_valid_states(hosts, name):
               suppress_health_check=list(HealthCheck))
     @given(st.data())
     def case(data):
+        COUNTS[name]["cases"] += 1
         host.fmu.reset()
         host.fmu.setupExperiment(startTime=0.0)
         for var in data.draw(st.lists(st.sampled_from(params), max_size=3, unique=True)):

@@ -45,11 +45,19 @@ _CYCLE_COLUMNS = {
     "oil_released_land2 [g/h]": ("OilTransport.mdot_release", 3.6e6),
     "imep [bar]": ("EngineCycle.imep@end", 1e-5),
 }
+#: conserved quantities at the end of each cycle, reported as their drift from the first
+#: cycle's value (round-off only): the units' oil accounts (held + released - supplied)
+_BALANCES = {"oil_balance_land2_drift [kg]": "OilTransport.m_balance@end",
+             "oil_balance_liner_drift [kg]": "RingLinerLubrication.m_balance@end",
+             "oil_balance_vapor_drift [kg]": "LinerVaporization.m_balance@end"}
+#: gas in the network minus what came from the cylinder and left as blow-by: constant
+_GAS = ("GasNetwork.m_network@end", "GasNetwork.m_from_cylinder@end", "GasNetwork.m_blowby@end")
 
 
 def cycle_table(result, displacement, speed) -> dict:
     """One row per cycle: blow-by, friction power per ring, LOC per mechanism in g/h and
-    g/kWh of indicated power (IMEP x displacement x cycles per second), land oil.
+    g/kWh of indicated power (IMEP x displacement x cycles per second), land oil, and the
+    oil and gas balances (their drift from zero / from the first cycle).
 
     displacement [m^3] of one cylinder; speed [rad/s].
     """
@@ -58,6 +66,13 @@ def cycle_table(result, displacement, speed) -> dict:
     for col, (key, scale) in _CYCLE_COLUMNS.items():
         if rows and key in rows[0]:
             table[col] = np.array([r[key] for r in rows]) * scale
+    for col, key in _BALANCES.items():
+        if rows and key in rows[0]:
+            held = np.array([r[key] for r in rows])
+            table[col] = held - held[0]
+    if rows and all(k in rows[0] for k in _GAS):
+        held = np.array([r[_GAS[0]] - r[_GAS[1]] + r[_GAS[2]] for r in rows])
+        table["gas_balance_drift [kg]"] = held - held[0]
     if "imep [bar]" in table:
         power_kw = table["imep [bar]"] * 1e5 * displacement * speed / (4 * np.pi) / 1e3
         for mech in LOC_SOURCES:

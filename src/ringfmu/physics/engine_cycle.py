@@ -161,10 +161,27 @@ def _wiebe_rate(s: WiebeSettings, theta):
             * np.exp(-s.wiebe_a * u ** (s.wiebe_m + 1.0)))
 
 
+#: heat one kilogram of trapped air can release with fuel at stoichiometry: diesel fuel's
+#: lower heating value 42.7 MJ/kg over its stoichiometric air-fuel ratio 14.5 (Heywood,
+#: Internal Combustion Engine Fundamentals, App. D); natural gas (50 MJ/kg, 17.2) and
+#: gasoline (44 MJ/kg, 14.7) give the same within 3 % [J/kg]
+HEAT_PER_AIR = 2.95e6
+
+
+def trapped_mass(geom, s: WiebeSettings) -> float:
+    """Charge mass at inlet valve closing [kg] (ideal gas at p_intake, T_intake)."""
+    return s.p_intake * float(_volume(geom, s.theta_ivc)) / (R_AIR * s.T_intake)
+
+
+def stoichiometric_heat(geom, s: WiebeSettings) -> float:
+    """The most heat the trapped air can release per cycle [J]."""
+    return HEAT_PER_AIR * trapped_mass(geom, s)
+
+
 def _closed_cycle(geom, s: WiebeSettings, q_fuel, theta_eval):
     """Integrate the closed part; returns p [Pa] and T [K] at ``theta_eval`` [deg]."""
     V_ivc = float(_volume(geom, s.theta_ivc))
-    mass = s.p_intake * V_ivc / (R_AIR * s.T_intake)
+    mass = trapped_mass(geom, s)
     c_m = 2.0 * geom.stroke * s.speed / (2.0 * np.pi)
     omega_deg = np.degrees(s.speed)  # deg/s
 
@@ -282,12 +299,14 @@ def heat_for_peak_pressure(geom, s: WiebeSettings, p_max_target: float) -> float
     if p_max_target <= p_motored:
         raise ValueError(f"p_max_target = {p_max_target:g} Pa must exceed the motored peak "
                          f"pressure {p_motored:g} Pa of this operating point")
-    q_hi = 1.0
+    q_max = stoichiometric_heat(geom, s)
+    q_hi = min(1.0, q_max)
     while excess(q_hi) < 0.0:
-        q_hi *= 2.0
-        if q_hi > 1e7:
-            raise ValueError(f"p_max_target = {p_max_target:g} Pa is not reachable with "
-                             f"heat release below 1e7 J per cycle")
+        if q_hi >= q_max:
+            raise ValueError(f"p_max_target = {p_max_target:g} Pa is not reachable: it needs more "
+                             f"heat than the trapped air can release at stoichiometry "
+                             f"({q_max:g} J per cycle)")
+        q_hi = min(2.0 * q_hi, q_max)
     return brentq(excess, 0.0, q_hi, xtol=1e-6 * q_hi, rtol=1e-10)
 
 

@@ -81,14 +81,18 @@ class FilmSolution:
     p_max: float
 
 
-def _pressure(profile, h0, U, hdot, mu, sigma, p1, xi1, q1, reverse, alpha=0.0, n=N_GRID):
-    xi = np.linspace(xi1, profile.width, n)
+def _gap_and_factors(profile, xi, h0, sigma, reverse):
+    """Gap h, pressure flow factor phi_x and sigma phi_s at the face nodes xi."""
     h = profile.gap(xi, h0, reverse)
     if sigma > 0.0:
         H = np.maximum(h / sigma, roughness.H_MIN)
-        px, hs = roughness.phi_x(H), sigma * roughness.phi_s(H)
-    else:
-        px, hs = 1.0, 0.0
+        return h, roughness.phi_x(H), sigma * roughness.phi_s(H)
+    return h, 1.0, 0.0
+
+
+def _pressure(profile, h0, U, hdot, mu, sigma, p1, xi1, q1, reverse, alpha=0.0, n=N_GRID):
+    xi = np.linspace(xi1, profile.width, n)
+    h, px, hs = _gap_and_factors(profile, xi, h0, sigma, reverse)
     q = q1 - hdot * (xi - xi1)
     dp = 12.0 * mu * (0.5 * U * (h + hs) - q) / (px * h**3)
     p = p1 + np.concatenate([[0.0], np.cumsum(0.5 * (dp[1:] + dp[:-1]) * np.diff(xi))])
@@ -127,12 +131,7 @@ def _face_grid(profile, h0, U, mu, sigma, reverse, n=N_GRID):
     """Over the whole face: nodes xi, the pressure-flow resistance w = 12 mu / (phi_x h^3)
     and the shear flux a = U (h + sigma phi_s) / 2, so that dp/dxi = w (a - q)."""
     xi = np.linspace(0.0, profile.width, n)
-    h = profile.gap(xi, h0, reverse)
-    if sigma > 0.0:
-        H = np.maximum(h / sigma, roughness.H_MIN)
-        px, hs = roughness.phi_x(H), sigma * roughness.phi_s(H)
-    else:
-        px, hs = 1.0, 0.0
+    h, px, hs = _gap_and_factors(profile, xi, h0, sigma, reverse)
     return xi, 12.0 * mu / (px * h**3), 0.5 * U * (h + hs)
 
 

@@ -89,6 +89,12 @@ class EngineCycle(RingSlave):
                             f"must not pass theta_evo = {self.theta_evo:g} deg")
         if self.mode == "trace" and not self.trace_file:
             problems.append("trace_file = '' is empty; mode 'trace' needs a CSV file")
+        if self.mode == "wiebe" and self.p_max_target == 0.0 and not problems:
+            q_max = cycle.stoichiometric_heat(crank_geometry(self), self._settings(self.q_fuel))
+            if self.q_fuel > q_max:
+                problems.append(f"q_fuel = {self.q_fuel:g} J is more heat than the trapped air can "
+                                f"release at stoichiometry; valid range q_fuel <= {q_max:g} J "
+                                f"({cycle.HEAT_PER_AIR:g} J per kg of air)")
         return problems
 
     def setup(self):
