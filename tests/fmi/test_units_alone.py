@@ -1,6 +1,7 @@
 """Every unit: built, validated by fmpy, simulated alone, compared with its reference CSV."""
 import numpy as np
 import pytest
+from fmpy import simulate_fmu
 from fmpy.validation import validate_fmu
 
 from ringfmu.fmi.catalog import UNITS
@@ -11,6 +12,15 @@ from .alone import read_reference, simulate
 @pytest.mark.parametrize("name", sorted(UNITS))
 def test_fmu_validates(fmu_dir, name):
     assert validate_fmu(str(fmu_dir / f"{name}.fmu")) == []
+
+
+@pytest.mark.parametrize("name", sorted(UNITS))
+def test_fmpy_simulates_every_unit_alone_with_its_defaults(fmu_dir, name):
+    """fmpy's own simulate_fmu: the default experiment, every value at its start."""
+    result = simulate_fmu(str(fmu_dir / f"{name}.fmu"))
+    assert len(result) > 10
+    for col in result.dtype.names:
+        assert np.all(np.isfinite(result[col])), col
 
 
 @pytest.mark.parametrize("name", sorted(UNITS))
