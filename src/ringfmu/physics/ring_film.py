@@ -415,7 +415,7 @@ def solve_closed_form(profile: FaceProfile, h0: float, U: float, mu: float, p_le
     mu_p = mu
     if alpha:
         p, _ = _barus(p, p, p_lead, alpha)
-        mu_p = mu * np.exp(alpha * (p - p_lead))
+        mu_p = mu * np.exp(np.minimum(alpha * (p - p_lead), 50.0))  # lock: capped as in solve()
     lin = p_lead + (p_trail - p_lead) * xi / b
     xi1, xi2 = sq * math.tan(t1) + x_min, sq * math.tan(t2) + x_min
     W = float(np.sum((p - lin) * dx * wq)) + _gas_outside(profile, xi1, xi2, p_lead, p_trail)
