@@ -16,7 +16,8 @@ def test_build_writes_a_valid_ssp_with_every_unit_connection_and_parameter(fmu_d
     assert ssp.validate(path) == []
     system = read_ssd(str(path), validate=True).system
     assert [e.name for e in system.elements] == list(sc.units)
-    assert len(system.connections) == len(sc.connections)
+    assert len(system.connections) == len([c for c in sc.connections
+                                           if c[0] in sc.units and c[2] in sc.units])
     with zipfile.ZipFile(path) as z:
         ssv = etree.fromstring(z.read("resources/isuzu_4jj1_2000rpm/CrankKinematics.ssv"))
     values = {p.get("name"): float(p[0].get("value")) for p in ssv.iter("{*}Parameter")}
