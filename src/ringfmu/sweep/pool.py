@@ -53,7 +53,3 @@ def opener(name, path, workdir, start_values) -> cosim.Unit:
     unit.pooled = True
     return unit
 
-
-def size() -> int:
-    """Instances held by this process."""
-    return len(_POOL)
