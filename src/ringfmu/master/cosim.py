@@ -175,9 +175,10 @@ class Master:
         self.loop = (self.fast[min(pos[d] for _, _, d in lag):max(pos[s] for s, _, _ in lag) + 1]
                      if lag else [])
         # the signals the fast units hand to the slow ones (replayed)
-        self.handover = sorted({(s.name, o) for s, o, d, _ in self.links if d in self.slow and s in self.fast}
-                               | {key for u in self.slow for key, _ in self.inputs[u.name]
-                                  if driver is not None and key[0] in driver.keys})
+        # (from fast units or from the driver: every coupled input not from a slow unit)
+        slow_names = {u.name for u in self.slow}
+        self.handover = sorted({key for u in self.slow for key, _ in self.inputs[u.name]
+                                if key[0] not in slow_names})
         self.state = MasterState()
 
     # --- FMI plumbing -------------------------------------------------------------
@@ -193,15 +194,15 @@ class Master:
         if pairs:
             unit.fmu.setReal([vr for vr, _ in pairs], [v for _, v in pairs])
 
-    def _drive(self, k):
-        """The driver's outputs of step k of the cycle (k = -1: the state at t = 0)."""
-        for name, values in self.driver.steps[k].items():
+    def _apply(self, snapshot):
+        """Outputs of units not stepped now (replayed or driven): unit -> array."""
+        for name, values in snapshot.items():
             self.state.arrays[name] = values
             self.state.latest.update(zip(self.keys[name], values))
 
     def initialize(self):
         if self.driver is not None:  # periodic: the end of the recorded cycle is its start
-            self._drive(-1)
+            self._apply(self.driver.steps[-1])
         for u in self.units:  # in coupling order: inputs from the units before
             self._push(u, self.state.latest)
             u.fmu.exitInitializationMode()
@@ -217,11 +218,9 @@ class Master:
         st = self.state
         k = st.step % self.steps_per_cycle
         if self.driver is not None:
-            self._drive(k)
+            self._apply(self.driver.steps[k])
         if st.replaying:
-            for name, values in st.reference[k].items():
-                st.arrays[name] = values
-                st.latest.update(zip(self.keys[name], values))
+            self._apply(st.reference[k])
         else:
             self._fast_sweep()
             if self.sc.replay and self.slow:
