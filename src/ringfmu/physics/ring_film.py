@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from . import roughness
+from . import film_kernel, roughness
 
 N_GRID = 401
 
@@ -127,93 +127,12 @@ def _mismatch(profile, h0, U, hdot, mu, sigma, p1, p2, xi1, q1, reverse, alpha=0
     return p[k] - p2, (xi, h, dp, p, k)
 
 
-def _face_grid(profile, h0, U, mu, sigma, reverse, n=N_GRID):
-    """Over the whole face: nodes xi, the pressure-flow resistance w = 12 mu / (phi_x h^3)
-    and the shear flux a = U (h + sigma phi_s) / 2, so that dp/dxi = w (a - q)."""
-    xi = np.linspace(0.0, profile.width, n)
-    h, px, hs = _gap_and_factors(profile, xi, h0, sigma, reverse)
-    return xi, 12.0 * mu / (px * h**3), 0.5 * U * (h + hs)
-
-
-def _reduced_drop(p1, p2, alpha):
-    """p2 - p1 in the reduced pressure of Barus' law (the isoviscous problem's)."""
-    return -math.expm1(-alpha * (p2 - p1)) / alpha if alpha else p2 - p1
-
-
-def _cumtrapz(f, xi):
-    return np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(xi))])
-
-
-def _single_valley(s):
-    """Index of the minimum of s when s falls to it and rises after it, else None."""
-    m = int(np.argmin(s))
-    return m if (np.diff(s[:m + 1]) <= 0.0).all() and (np.diff(s[m:]) >= 0.0).all() else None
-
-
-def _flooded_flux(xi, w, a, hdot, drop):
-    """Flux of the flooded film (inlet at the leading edge) without a root search.
-
-    With q(xi) = q1 - hdot xi, dp/dxi = w (s - q1), s = a + hdot xi: the pressure is
-    C(xi) - q1 B(xi) (C, B the integrals of w s and w), linear in q1.  Where s has a
-    single valley the Reynolds exit lies on its rising side, at the node where s = q1,
-    so the exit condition p = p2 there reads G_j = C_j - s_j B_j - drop = 0, G falling
-    along the rising side; between nodes it is interpolated.  A film without rupture
-    reaches the trailing edge: q1 = (C_L - drop) / B_L.  None where s has several
-    valleys (the caller then searches)."""
-    s = a + hdot * xi
-    m = _single_valley(s)
-    if m is None:
-        return None
-    B, C = _cumtrapz(w, xi), _cumtrapz(w * s, xi)
-    edge = (C[-1] - drop) / B[-1]
-    if C[-1] - s[m] * B[-1] - drop < 0.0:  # not even the valley flux builds up p2
-        return edge
-    G = C[m:] - s[m:] * B[m:] - drop
-    if G[0] <= 0.0:
-        return float(s[m])
-    j = int(np.argmax(G <= 0.0))
-    if G[j] > 0.0:  # the exit lies beyond the trailing edge
-        return edge
-    t = G[j - 1] / (G[j - 1] - G[j])
-    return float(s[m + j - 1] + t * (s[m + j] - s[m + j - 1]))
-
-
-def _meniscus(xi, w, a, hdot, q1, drop, x_min):
-    """Meniscus xi1 of the partially flooded film taking the flux q1 at its inlet.
-
-    With q(xi) = q1 - hdot (xi - xi1), dp/dxi = w (r - L), r = a + hdot xi and the level
-    L = q1 + hdot xi1; the exit is the first node after the valley of r where r >= L
-    (else the trailing edge), so p(exit) - p2 = R_k - R(xi1) - L (B_k - B(xi1)) - drop
-    with R, B the integrals of w r and w.  Evaluated for every node up to the profile
-    minimum; the first sign change from the leading edge, interpolated between nodes.
-    NaN when no position balances; None where r has several valleys (the caller then
-    searches)."""
-    r = a + hdot * xi
-    m = _single_valley(r)
-    if m is None:
-        return None
-    R, B = _cumtrapz(w * r, xi), _cumtrapz(w, xi)
-    nodes = np.append(xi[xi < x_min], x_min)
-    level = q1 + hdot * nodes
-    k = m + np.searchsorted(r[m:], level)  # first rising node with r >= L
-    k = np.where((r[m] < level) & (k < len(xi)), k, len(xi) - 1)
-    k = np.maximum(k, np.searchsorted(xi, nodes))  # the exit lies behind the meniscus
-    M = (R[k] - np.interp(nodes, xi, R)) - level * (B[k] - np.interp(nodes, xi, B)) - drop
-    change = np.flatnonzero((np.sign(M[:-1]) != np.sign(M[1:])) | (M[:-1] == 0.0))
-    if not change.size:
-        return math.nan
-    j = int(change[0])
-    if M[j] == 0.0:
-        return float(nodes[j])
-    return float(nodes[j] + M[j] / (M[j] - M[j + 1]) * (nodes[j + 1] - nodes[j]))
-
 UNTOUCHED = "untouched"  # the liner's oil passes the face without a film
 
 
-def _inlet(args, h_in, rev, alpha, direct):
-    """Inlet position xi1 and flux q1 of the film, or UNTOUCHED.  ``direct``: from the
-    pressure integrals on the face grid (:func:`_flooded_flux`, :func:`_meniscus`);
-    otherwise, or where those do not apply, by root search on the exit mismatch."""
+def _inlet(args, h_in, rev, alpha):
+    """Inlet position xi1 and flux q1 of the film, or UNTOUCHED, by root search on the
+    exit mismatch: where the direct solution (:func:`_direct`) does not apply."""
     profile, h0, U, hdot, mu, sigma, p_lead, p_trail = args
     # flooded inlet: the flux the gap takes with its inlet at the leading edge
     h_edge = profile.gap(0.0, h0, rev)
@@ -222,18 +141,10 @@ def _inlet(args, h_in, rev, alpha, direct):
     back = max(p_trail - p_lead, 0.0) * h_edge**3 / (12.0 * mu * 0.5 * profile.width)
     q_lo = -abs(hdot) * profile.width - back
     q_hi = 0.75 * U * h_edge + abs(hdot) * profile.width
-    face = _face_grid(profile, h0, U, mu, sigma, rev) if direct else None
-    drop = _reduced_drop(p_lead, p_trail, alpha)
-    q_flooded = _flooded_flux(*face, hdot, drop) if direct else None
-    if q_flooded is None:
-        if direct:
-            return None
-        f = lambda q1: _mismatch(*args, 0.0, q1, rev, alpha)[0]
-        f_lo, f_hi = f(q_lo), f(q_hi)
-        q_flooded = (brentq(f, q_lo, q_hi, xtol=1e-20, rtol=1e-10)
-                     if np.sign(f_lo) != np.sign(f_hi) else q_hi)
-    elif not q_lo <= q_flooded <= q_hi:
-        q_flooded = q_hi
+    f = lambda q1: _mismatch(*args, 0.0, q1, rev, alpha)[0]
+    f_lo, f_hi = f(q_lo), f(q_hi)
+    q_flooded = (brentq(f, q_lo, q_hi, xtol=1e-20, rtol=1e-10)
+                 if np.sign(f_lo) != np.sign(f_hi) else q_hi)
     supply = U * h_in
     x_min = min(max(0.5 * profile.width + (-profile.offset if rev else profile.offset), 0.0),
                 profile.width)
@@ -242,9 +153,6 @@ def _inlet(args, h_in, rev, alpha, direct):
     if 2.0 * h_in <= profile.gap(x_min, h0, rev) or x_min == 0.0:
         return UNTOUCHED  # the liner's oil is thinner than half the gap
     # partially flooded: the meniscus moves in until the gap takes just the supply
-    if direct:
-        xi1 = _meniscus(*face, hdot, supply, drop, x_min)
-        return None if xi1 is None else UNTOUCHED if math.isnan(xi1) else (xi1, supply)
     g = lambda x1: _mismatch(*args, x1, supply, rev, alpha)[0]
     xs = np.linspace(0.0, x_min, 17)
     gs = [g(x) for x in xs]
@@ -253,6 +161,31 @@ def _inlet(args, h_in, rev, alpha, direct):
         return UNTOUCHED
     j = change[0]
     return brentq(g, xs[j], xs[j + 1], xtol=1e-15, rtol=1e-12), supply
+
+
+def _direct(profile, h0, U, hdot, mu, sigma, p_lead, p_trail, h_in, rev, alpha):
+    """The film without root searches (:func:`ringfmu.physics.film_kernel.direct_film`).
+
+    With q(xi) = q1 - hdot xi, dp/dxi = w (s - q1), s = a + hdot xi (w = 12 mu /
+    (phi_x h^3), a = U (h + sigma phi_s) / 2): the pressure is C(xi) - q1 B(xi), with C,
+    B the integrals of w s and w, linear in q1.  Where s has a single valley the Reynolds
+    exit lies on its rising side, at the node where s = q1, so the exit condition of the
+    flooded film reads G_j = C_j - s_j B_j - (p2 - p1) = 0, G falling along the rising
+    side, interpolated between nodes (no rupture on the face: q1 = (C_L - drop) / B_L).
+    The meniscus of the partially flooded film follows the same way through the level
+    L = q1 + hdot xi1, the first sign change from the leading edge of
+    R_k - R(xi1) - L (B_k - B(xi1)) - drop.  Returns the kernel's (status, q1, xi1,
+    xi2, W, F, h_left, scraped, p_max); status FALLBACK where s has several valleys or
+    the exit misses p2 by more than 2 % of the pressure range."""
+    return film_kernel.direct_film(profile.width, profile.curvature, profile.offset,
+                                   profile.taper, h0, U, hdot, mu, sigma, p_lead, p_trail,
+                                   h_in, rev, alpha, N_GRID)
+
+
+def _untouched(profile, supply, h_in, p_lead, p_trail):
+    """The liner's oil passes the face without forming a film."""
+    return FilmSolution(q=supply, xi1=profile.width, xi2=profile.width, W=0.0, F=0.0,
+                        h_left=h_in, scraped=0.0, p_max=max(p_lead, p_trail))
 
 
 def solve(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float, p_trail: float,
@@ -291,28 +224,23 @@ def solve(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float, p
     if not (h0 > 0.0 and U >= 0.0 and mu > 0.0):
         raise ValueError(f"film needs h0 > 0, U >= 0, mu > 0; got h0 = {h0:g}, U = {U:g}, mu = {mu:g}")
     rev = reverse
-    args = (profile, h0, U, hdot, mu, sigma, p_lead, p_trail)
     supply = U * h_in
-    inlet = _inlet(args, h_in, rev, alpha, direct=True)
-    if inlet is not None and inlet is not UNTOUCHED:
-        mismatch, arrays = _mismatch(*args, *inlet, rev, alpha)
-        p = arrays[3][:arrays[4] + 1]
-        # the direct solution is exact to the grid; far off, the film is one it does not cover
-        if abs(mismatch) > 2e-2 * (p.max() - min(p.min(), p_trail)) + 1e-9 * p_trail:
-            inlet = None
-    if inlet is None:
-        inlet = _inlet(args, h_in, rev, alpha, direct=False)
-        if inlet is not UNTOUCHED:
-            arrays = _mismatch(*args, *inlet, rev, alpha)[1]
-    if inlet is UNTOUCHED:  # the liner's oil passes the face without forming a film
-        return FilmSolution(q=supply, xi1=profile.width, xi2=profile.width, W=0.0, F=0.0,
-                            h_left=h_in, scraped=0.0, p_max=max(p_lead, p_trail))
+    status, *values = _direct(profile, h0, U, hdot, mu, sigma, p_lead, p_trail, h_in, rev, alpha)
+    if status == film_kernel.FILM:
+        return FilmSolution(*values)
+    if status == film_kernel.UNTOUCHED:
+        return _untouched(profile, supply, h_in, p_lead, p_trail)
+    args = (profile, h0, U, hdot, mu, sigma, p_lead, p_trail)
+    inlet = _inlet(args, h_in, rev, alpha)
+    if inlet is UNTOUCHED:
+        return _untouched(profile, supply, h_in, p_lead, p_trail)
+    arrays = _mismatch(*args, *inlet, rev, alpha)[1]
     xi1, q1 = inlet
     xi, h, dp, p, k = arrays
     xi, h, dp, p = xi[:k + 1], h[:k + 1], dp[:k + 1], p[:k + 1]
     # load above the gas pressure, varying linearly over the face from p_lead to p_trail
     lin = p_lead + (p_trail - p_lead) * xi / profile.width
-    W = float(np.trapezoid(p - lin, xi)) + _gas_outside(profile, xi1, xi[-1], p_lead, p_trail)
+    W = float(np.trapezoid(p - lin, xi)) + film_kernel.gas_outside(profile.width, xi1, xi[-1], p_lead, p_trail)
     mu_p = mu * np.exp(np.minimum(alpha * (p - p_lead), 50.0)) if alpha else mu  # lock: capped
     tau = mu_p * U / h + 0.5 * h * dp  # shear on the ring surface in the liner direction
     F = float(np.trapezoid(tau, xi))
@@ -350,14 +278,6 @@ def solve_sliding(profile: FaceProfile, h0: float, U_down: float, mu: float, p_t
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(24)
 
 
-def _I2(t):
-    return 0.5 * t + 0.25 * np.sin(2 * t)
-
-
-def _I4(t):
-    return 3.0 * t / 8.0 + 0.25 * np.sin(2 * t) + np.sin(4 * t) / 32.0
-
-
 def solve_closed_form(profile: FaceProfile, h0: float, U: float, mu: float, p_lead: float,
                       p_trail: float, h_in: float, reverse: bool = False,
                       alpha: float = 0.0) -> FilmSolution:
@@ -372,69 +292,12 @@ def solve_closed_form(profile: FaceProfile, h0: float, U: float, mu: float, p_le
     meniscus t1 follows from p(t2) = p2 (seed 000 Eq. 4-5).  Same arguments and result
     as :func:`solve`, smooth surfaces, no squeeze.
     """
-    a, b = profile.curvature, profile.width
-    sq = math.sqrt(h0 / a)
-    x_min = 0.5 * b + (-profile.offset if reverse else profile.offset)
-    ta, tb = math.atan((0.0 - x_min) / sq), math.atan((b - x_min) / sq)
-    k = 6.0 * mu * U * sq / h0**2
-    # with Barus' law the closed form holds for the reduced pressure (1 - e^(-alpha dp)) / alpha
-    dp = -(1.0 - math.exp(-alpha * (p_trail - p_lead))) / alpha if alpha else p_lead - p_trail
-
-    def exit_residual(t2, t1, hs_over_h0):
-        return dp + k * ((_I2(t2) - _I2(t1)) - hs_over_h0 * (_I4(t2) - _I4(t1)))
-
-    def flooded():
-        f = lambda t2: exit_residual(t2, ta, 1.0 / math.cos(t2) ** 2)
-        if tb > 1e-12 and f(1e-12) * f(tb) < 0.0:
-            t2 = brentq(f, 1e-12, tb, xtol=1e-15, rtol=1e-13)
-            return ta, t2, 1.0 / math.cos(t2) ** 2
-        # no rupture on the face: the film reaches the trailing edge at p2
-        hs = (dp / k + _I2(tb) - _I2(ta)) / (_I4(tb) - _I4(ta))
-        return ta, tb, hs
-
-    t1, t2, hs = flooded()
-    q = 0.5 * U * h0 * hs
-    supply = U * h_in
-    if q > supply:  # starved: the meniscus moves in
-        hs = 2.0 * h_in / h0
-        if hs <= 1.0 or t2 >= tb and exit_residual(tb, 0.0, hs) > 0.0:
-            return FilmSolution(q=supply, xi1=b, xi2=b, W=0.0, F=0.0, h_left=h_in, scraped=0.0,
-                                p_max=max(p_lead, p_trail))
-        t2 = min(math.atan(math.sqrt(hs - 1.0)), tb)
-        g = lambda t1_: exit_residual(t2, t1_, hs)
-        t1 = brentq(g, ta, 0.0, xtol=1e-15, rtol=1e-13) if g(ta) * g(0.0) < 0.0 else 0.0
-        q = supply
-    # load above the linear gas pressure and shear, by Gauss-Legendre in theta
-    th = 0.5 * (t2 - t1) * _GL_X + 0.5 * (t2 + t1)
-    wq = 0.5 * (t2 - t1) * _GL_W
-    x = sq * np.tan(th)
-    dx = sq / np.cos(th) ** 2
-    xi = x + x_min
-    h = h0 / np.cos(th) ** 2
-    p = p_lead + k * ((_I2(th) - _I2(t1)) - hs * (_I4(th) - _I4(t1)))
-    mu_p = mu
-    if alpha:
-        p, _ = _barus(p, p, p_lead, alpha)
-        mu_p = mu * np.exp(np.minimum(alpha * (p - p_lead), 50.0))  # lock: capped as in solve()
-    lin = p_lead + (p_trail - p_lead) * xi / b
-    xi1, xi2 = sq * math.tan(t1) + x_min, sq * math.tan(t2) + x_min
-    W = float(np.sum((p - lin) * dx * wq)) + _gas_outside(profile, xi1, xi2, p_lead, p_trail)
-    # Couette plus Poiseuille shear; the real pressure gradient is mu_p / mu times the reduced one
-    tau = mu_p * U / h + 3.0 * mu_p * U * (h - hs * h0) / h**2
-    F = float(np.sum(tau * dx * wq))
-    return FilmSolution(q=q, xi1=xi1, xi2=xi2, W=W, F=F, h_left=q / U, scraped=supply - q,
-                        p_max=float(max(p.max(), p_lead, p_trail)))
-
-
-def _gas_outside(profile, xi1, xi2, p_lead, p_trail):
-    """Load above the linear gas pressure from the dry parts (gas at p_lead before the
-    meniscus, p_trail after the exit)."""
-    b = profile.width
-    slope = (p_trail - p_lead) / b
-    # before xi1: p_lead - (p_lead + slope x) ; after xi2: p_trail - (p_lead + slope x)
-    before = -0.5 * slope * xi1**2
-    after = (p_trail - p_lead) * (b - xi2) - 0.5 * slope * (b**2 - xi2**2)
-    return before + after
+    status, *values = film_kernel.closed_form_film(
+        profile.width, profile.curvature, profile.offset, h0, U, mu, p_lead, p_trail, h_in,
+        reverse, alpha, _GL_X, _GL_W)
+    if status == film_kernel.UNTOUCHED:
+        return _untouched(profile, U * h_in, h_in, p_lead, p_trail)
+    return FilmSolution(*values)
 
 
 def parabolic_exit(theta1: float) -> float:

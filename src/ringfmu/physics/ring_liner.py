@@ -13,10 +13,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
 from scipy.optimize import brentq
 
-from . import ring_film, roughness
+from . import film_kernel, ring_film, roughness
 
 
 @dataclass(frozen=True)
@@ -59,10 +58,11 @@ class Contact:
 
 
 def asperity_load(profile: ring_film.FaceProfile, h0: float, s: Surfaces, n: int = 201) -> float:
-    """Asperity contact load over the face [N/m]."""
-    xi = np.linspace(0.0, profile.width, n)
-    p = roughness.asperity_pressure(profile.gap(xi, h0), s.sigma, s.eta, s.beta, s.E_c)
-    return float(np.trapezoid(p, xi))
+    """Asperity contact load over the face [N/m]: the trapezoidal integral of
+    :func:`ringfmu.physics.roughness.asperity_pressure` on n nodes."""
+    return film_kernel.asperity_load(profile.width, profile.curvature, profile.offset,
+                                     profile.taper, h0, s.sigma,
+                                     roughness.asperity_prefactor(s.sigma, s.eta, s.beta, s.E_c), n)
 
 
 #: below this sliding speed the squeeze film of the approaching ring is resolved [m/s]
@@ -106,12 +106,16 @@ def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max
 
     squeeze = h_prev is not None and dt and abs(U_down) < U_SQUEEZE
 
+    solved = {}  # the bracket's ends, brentq's own evaluations and the result meet again
+
     def parts(h0):
-        hdot = (h0 - h_prev) / dt if squeeze else 0.0
-        film = (ring_film.solve_sliding(profile, h0, U_down, mu, p_top, p_bottom, h_in,
-                                        hdot=hdot, sigma=s.sigma, alpha=alpha)
-                if U_down != 0.0 or hdot != 0.0 else None)
-        return (film.W if film else 0.0), asperity_load(profile, h0, s), film
+        if h0 not in solved:
+            hdot = (h0 - h_prev) / dt if squeeze else 0.0
+            film = (ring_film.solve_sliding(profile, h0, U_down, mu, p_top, p_bottom, h_in,
+                                            hdot=hdot, sigma=s.sigma, alpha=alpha)
+                    if U_down != 0.0 or hdot != 0.0 else None)
+            solved[h0] = (film.W if film else 0.0), asperity_load(profile, h0, s), film
+        return solved[h0]
 
     def residual(log_h):
         W_h, W_a, _ = parts(math.exp(log_h))

@@ -15,22 +15,29 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import vectorize
 from scipy import integrate
 
 H_MIN = 0.5  # lower validity bound of the Patir-Cheng fits
 
 
+# The flow factors and the asperity fit are compiled ufuncs: the same function serves numpy
+# callers and the compiled film kernel (ringfmu.physics.film_kernel).
+_UFUNC = dict(nopython=True, cache=True)
+
+
+@vectorize(["float64(float64)"], **_UFUNC)
 def phi_x(H):
     """Pressure flow factor, 1 - 0.90 exp(-0.56 H) (gamma = 1) [-]."""
-    return 1.0 - 0.90 * np.exp(-0.56 * np.asarray(H, dtype=float))
+    return 1.0 - 0.90 * math.exp(-0.56 * H)
 
 
+@vectorize(["float64(float64)"], **_UFUNC)
 def phi_s(H):
     """Shear flow factor (gamma = 1) [-]."""
-    H = np.asarray(H, dtype=float)
-    Hl = np.minimum(H, 5.0)  # the low-H fit is evaluated only where it applies
-    low = 1.899 * Hl**0.98 * np.exp(-0.92 * Hl + 0.05 * Hl * Hl)
-    return np.where(H <= 5.0, low, 1.126 * np.exp(-0.25 * H))
+    if H <= 5.0:
+        return 1.899 * H**0.98 * math.exp(-0.92 * H + 0.05 * H * H)
+    return 1.126 * math.exp(-0.25 * H)
 
 
 def phi_f(H):
@@ -82,12 +89,12 @@ def F2(lam):
     return np.where(lam <= 2.295, poly, 0.0)
 
 
+@vectorize(["float64(float64)"], **_UFUNC)
 def F52(lam):
     """F_5/2(lambda), seed 003 Eq. 15 (0 above lambda = 2.224) [-]."""
-    lam = np.asarray(lam, dtype=float)
-    poly = (((((-0.0046 * lam + 0.0574) * lam - 0.2958) * lam + 0.7844) * lam - 1.0776) * lam
-            + 0.6167)
-    return np.where(lam <= 2.224, poly, 0.0)
+    if lam > 2.224:
+        return 0.0
+    return ((((-0.0046 * lam + 0.0574) * lam - 0.2958) * lam + 0.7844) * lam - 1.0776) * lam + 0.6167
 
 
 def composite_modulus(E1, nu1, E2, nu2) -> float:
@@ -114,8 +121,12 @@ def asperity_pressure(h, sigma, eta, beta, E_c):
     E_c : float
         Composite elastic modulus E' [Pa].
     """
-    k = 16.0 * math.sqrt(2.0) / 15.0 * math.pi * (eta * beta * sigma) ** 2 * math.sqrt(sigma / beta)
-    return k * E_c * F52(np.asarray(h, dtype=float) / sigma)
+    return asperity_prefactor(sigma, eta, beta, E_c) * F52(np.asarray(h, dtype=float) / sigma)
+
+
+def asperity_prefactor(sigma, eta, beta, E_c) -> float:
+    """The factor of F_5/2(h / sigma) in :func:`asperity_pressure` [Pa]."""
+    return 16.0 * math.sqrt(2.0) / 15.0 * math.pi * (eta * beta * sigma) ** 2 * math.sqrt(sigma / beta) * E_c
 
 
 def contact_area_fraction(h, sigma, eta, beta):
