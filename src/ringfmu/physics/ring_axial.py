@@ -42,10 +42,10 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .stiff import GAMMA
+from . import axial_kernel
 
 G = 9.80665
-LOWER, FREE, UPPER = -1, 0, 1
+LOWER, FREE, UPPER = axial_kernel.LOWER, axial_kernel.FREE, axial_kernel.UPPER
 
 
 @dataclass(frozen=True)
@@ -196,16 +196,6 @@ def seat_position(ring: RingSection, state: AxialState, theta: float) -> float:
     return min(max(state.x, lo), hi)
 
 
-def _squeeze_coefficient(ring: RingSection, x: float, v: float, lo: float, hi: float) -> float:
-    """Damping of the flank film the ring approaches; a separating film cavitates
-    (half-Sommerfeld condition) and pulls on the ring with nothing."""
-    s = ring.flank_roughness
-    gap = hi - x if v > 0.0 else x - lo
-    if gap > ring.flank_oil:
-        return 0.0
-    return ring.flank_viscosity * (ring.flank_wetted * ring.width) ** 3 / (gap + s) ** 3
-
-
 def advance(ring: RingSection, state: AxialState, H: float, loads: Loads, theta: float,
             max_events: int = 100) -> AxialState:
     """Advance the axial motion by H [s] with the loads held constant.
@@ -216,83 +206,12 @@ def advance(ring: RingSection, state: AxialState, H: float, loads: Loads, theta:
     substep onto it (secant steps), then the ring is seated.
     """
     lo, hi = lift_range(ring, theta)
-    m = ring.mass_per_length
-    F_down = axial_force(ring, loads)
     x, v, seat = seat_position(ring, state, theta), state.v, state.seat  # twist moves the seats
-    # a flank is reached when the gap to it is down to the flank roughness: asperities touch
-    sigma = min(ring.flank_roughness, 0.25 * (hi - lo))
-    land_lo, land_hi = lo + sigma, hi - sigma
-    t, h = 0.0, H
-    for _ in range(10000):
-        if t >= H * (1.0 - 1e-12):
-            break
-        if seat == LOWER and F_down >= 0.0 or seat == UPPER and F_down <= 0.0:
-            x, v = (lo if seat == LOWER else hi), 0.0  # held: the reaction keeps its sign
-            break
-        if seat == FREE and (x <= land_lo and v <= 0.0 or x >= land_hi and v >= 0.0):
-            seat = LOWER if x <= land_lo else UPPER  # inelastic landing
-            x, v = (lo if seat == LOWER else hi), 0.0
-            continue
-        if seat != FREE:  # leaving a flank: start from it
-            x, v, seat = (lo if seat == LOWER else hi), 0.0, FREE
-        h = min(h, H - t)
-        x1, v1, err = _sdirk2(x, v, h, -F_down / m, ring, lo, hi)
-        if err > 1.0:
-            h *= max(0.2, 0.9 / math.sqrt(err))
-            continue
-        target = land_lo if (x1 < land_lo and x >= land_lo) else (
-            land_hi if (x1 > land_hi and x <= land_hi) else None)
-        if target is not None and abs(x1 - target) > 1e-12 + 1e-9 * ring.clearance \
-                and h > 1e-15 * H:
-            h *= max(min((target - x) / (x1 - x), 0.999), 1e-3)  # secant onto the contact
-            continue
-        x, v, t = x1, v1, t + h
-        if target is not None:  # on the contact level: land at the next check
-            v = min(v, 0.0) if target == land_lo else max(v, 0.0)
-            h = H
-            continue
-        h *= min(4.0, 0.9 / math.sqrt(max(err, 1e-10)))
-    else:
+    x, v, seat, ok = axial_kernel.advance(
+        float(x), float(v), int(seat), float(H), float(axial_force(ring, loads)),
+        float(ring.mass_per_length), float(lo), float(hi),
+        tuple(float(q) for q in (ring.flank_roughness, ring.flank_oil, ring.flank_viscosity,
+                                 ring.flank_wetted, ring.width, ring.clearance)))
+    if not ok:
         raise RuntimeError("ring axial motion: substep limit reached")
     return AxialState(x, v, seat)
-
-
-def _sdirk2(x, v, h, accel, ring, lo, hi):
-    """One SDIRK2 step of x' = v, v' = accel - c(x) v / m'; returns x, v, error norm."""
-    m = ring.mass_per_length
-
-    def f(xx, vv):
-        c = (_squeeze_coefficient(ring, min(max(xx, lo), hi), vv, lo, hi)
-             if ring.flank_viscosity else 0.0)
-        return vv, accel - c * vv / m
-
-    def stage(bx, bv):
-        # solve (X, V) = (bx, bv) + h g f(X, V) by Newton with a finite-difference Jacobian
-        X, V = bx, bv
-        for _ in range(20):
-            fx, fv = f(X, V)
-            r1, r2 = X - bx - h * GAMMA * fx, V - bv - h * GAMMA * fv
-            dx = 1e-9 * max(ring.clearance, abs(X))
-            _, fv_x = f(X + dx, V)
-            dfv_dx = (fv_x - fv) / dx
-            dv = 1e-6 + 1e-6 * abs(V)
-            _, fv_v = f(X, V + dv)
-            dfv_dv = (fv_v - fv) / dv
-            a11, a12 = 1.0, -h * GAMMA
-            a21, a22 = -h * GAMMA * dfv_dx, 1.0 - h * GAMMA * dfv_dv
-            det = a11 * a22 - a12 * a21
-            ddx = (-r1 * a22 + r2 * a12) / det
-            ddv = (-r2 * a11 + r1 * a21) / det
-            X, V = X + ddx, V + ddv
-            if abs(ddx) < 1e-15 + 1e-12 * ring.clearance and abs(ddv) < 1e-12 * (1.0 + abs(V)):
-                break
-        return X, V, f(X, V)
-
-    X1, V1, k1 = stage(x, v)
-    X2, V2, k2 = stage(x + h * (1.0 - GAMMA) * k1[0], v + h * (1.0 - GAMMA) * k1[1])
-    x_new = x + h * ((1.0 - GAMMA) * k1[0] + GAMMA * k2[0])
-    v_new = v + h * ((1.0 - GAMMA) * k1[1] + GAMMA * k2[1])
-    ex = h * (1.0 - GAMMA) * (k1[0] - k2[0])
-    ev = h * (1.0 - GAMMA) * (k1[1] - k2[1])
-    err = max(abs(ex) / (1e-10 + 1e-6 * ring.clearance), abs(ev) / (1e-6 + 1e-6 * abs(v_new)))
-    return x_new, v_new, err
