@@ -39,8 +39,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import stiff
-from .orifice import R_GAS, mass_flow
+from . import gas_kernel, stiff
+from .orifice import R_GAS
 
 N_VESSELS = 6
 CYL, CC = 6, 7
@@ -368,39 +368,28 @@ class GasNetwork:
         area[10] = g.cd_drain * g.drain_area
         return area
 
-    def areas(self, p_all, fixed) -> np.ndarray:
-        """Cd * A of all orifices: ``fixed`` plus the flanks' residual areas (seed 001 Eq. 3).
-
-        ``p_all`` holds the six vessel pressures, then cylinder and crankcase [Pa].
-        """
-        g = self.geom
-        net = p_all[_ABOVE] - p_all[_BELOW]  # gas load pressing each ring onto its lower flank
-        a0 = self._residual0
-        area = fixed.copy()
-        area[_LOWER] += a0 * np.exp(-np.maximum(net, 0.0) * g.f_eps / P_RESIDUAL_REF)
-        area[_UPPER] += a0 * np.exp(-np.maximum(-net, 0.0) * g.f_eps / P_RESIDUAL_REF)
-        return area
-
     def flows(self, m, bc: Boundary, s: float = 1.0, fixed=None, T=None, T_all_out=None, V=None):
-        """Mass flow through every orifice, positive toward the crankcase [kg/s].
+        """Mass flow through every orifice, positive toward the crankcase [kg/s]
+        (:func:`ringfmu.physics.gas_kernel.flows`): the ``fixed`` Cd A (default: at the
+        lifts of ``bc``) plus the flanks' residual areas (seed 001 Eq. 3).
 
         ``T`` are the vessel temperatures (default: isothermal at the piston), ``V`` the
-        volumes (default: at the lifts of ``bc``).
+        volumes (default: at the lifts of ``bc``); ``T_all_out`` receives the vessel,
+        cylinder and crankcase temperatures.
         """
         if T is None:
             T = self.temperatures(bc.T_land)
         if V is None:
             V = self.volumes(bc.lift)
-        p_all = np.empty(N_VESSELS + 2)
-        p_all[:N_VESSELS] = m * R_GAS * T / V
-        p_all[CYL], p_all[CC] = bc.p_cyl(s), bc.p_cc
-        T_all = np.empty(N_VESSELS + 2)
-        T_all[:N_VESSELS] = T
-        T_all[CYL], T_all[CC] = bc.T_cyl, T[-1]
-        area = self.areas(p_all, self.fixed_areas(bc) if fixed is None else fixed)
         if T_all_out is not None:
-            T_all_out[:] = T_all
-        return mass_flow(area, p_all[_FROM], T_all[_FROM], p_all[_TO], T_all[_TO], self.geom.kappa)
+            T_all_out[:N_VESSELS] = T
+            T_all_out[CYL], T_all_out[CC] = bc.T_cyl, T[-1]
+        g = self.geom
+        return gas_kernel.flows(np.asarray(m, dtype=float), np.asarray(T, dtype=float),
+                                np.asarray(V, dtype=float), float(bc.p_cyl(s)), float(bc.p_cc),
+                                float(bc.T_cyl), self.fixed_areas(bc) if fixed is None else fixed,
+                                self._residual0, g.f_eps / P_RESIDUAL_REF, float(g.kappa),
+                                _FROM, _TO, _ABOVE, _BELOW, _UPPER, _LOWER)
 
     def rhs(self, m, bc: Boundary, s: float, fixed=None, V=None):
         """d m / dt of isothermal vessels, and the flows [kg/s]."""

@@ -17,12 +17,19 @@ differences below 0.1 % and keeps the implicit integration's Newton steps regula
 """
 from __future__ import annotations
 
-import numpy as np
+import math
+
+from numba import vectorize
 
 R_GAS = 287.05
 R_LINEAR = 1e-3
 
 
+# compiled ufuncs: the same code serves numpy callers and the gas network's kernel
+_UFUNC = dict(nopython=True, cache=True)
+
+
+@vectorize(["float64(float64, float64)"], **_UFUNC)
 def flow_function(r, kappa):
     """Dimensionless flow function psi(r) of seed 001 Eq. 1, choked below r*.
 
@@ -40,9 +47,17 @@ def flow_function(r, kappa):
     """
     r_crit = (2.0 / (kappa + 1.0)) ** (kappa / (kappa - 1.0))
     r_lin = 1.0 - R_LINEAR
-    rr = np.clip(r, r_crit, r_lin)
-    psi = np.sqrt(2.0 * kappa / (kappa - 1.0) * (rr ** (2.0 / kappa) - rr ** ((kappa + 1.0) / kappa)))
-    return np.where(r > r_lin, psi * (1.0 - r) / R_LINEAR, psi)
+    rr = min(max(r, r_crit), r_lin)
+    psi = math.sqrt(2.0 * kappa / (kappa - 1.0) * (rr ** (2.0 / kappa) - rr ** ((kappa + 1.0) / kappa)))
+    return psi * (1.0 - r) / R_LINEAR if r > r_lin else psi
+
+
+@vectorize(["float64(float64, float64, float64, float64, float64, float64)"], **_UFUNC)
+def signed_flow(cd_area, p_a, T_a, p_b, T_b, kappa):
+    """:func:`mass_flow` with all arguments given (a ufunc)."""
+    if p_a >= p_b:
+        return cd_area * p_a / math.sqrt(R_GAS * T_a) * flow_function(p_b / p_a, kappa)
+    return -cd_area * p_b / math.sqrt(R_GAS * T_b) * flow_function(p_a / p_b, kappa)
 
 
 def mass_flow(cd_area, p_a, T_a, p_b, T_b, kappa=1.35):
@@ -64,10 +79,4 @@ def mass_flow(cd_area, p_a, T_a, p_b, T_b, kappa=1.35):
     mdot : float or ndarray
         Mass flow a -> b [kg/s].
     """
-    forward = p_a >= p_b
-    p_u = np.where(forward, p_a, p_b)
-    p_d = np.where(forward, p_b, p_a)
-    T_u = np.where(forward, T_a, T_b)
-    r = p_d / p_u
-    mdot = cd_area * p_u / np.sqrt(R_GAS * T_u) * flow_function(r, kappa)
-    return np.where(forward, mdot, -mdot)
+    return signed_flow(cd_area, p_a, T_a, p_b, T_b, kappa)
