@@ -113,10 +113,13 @@ def test_direct_inlet_equals_the_root_search_of_the_exit_condition(h_in, hdot, p
     """The flux and meniscus from the pressure integrals solve the same Reynolds exit
     condition as the search on the exit mismatch, to the face grid."""
     face = rf.FaceProfile(width=2.5e-3, curvature=1.92, offset=0.3e-3)
-    args = (face, 1e-6, 2.0, hdot, 0.01, 0.224e-6, p1, p2)
-    status, q_direct, x_direct, *_ = rf._direct(*args, h_in, False, 0.0)
-    assert status == rf.film_kernel.FILM
-    x_search, q_search = rf._inlet(args, h_in, False, 0.0)
+    kernel = rf.film_kernel
+    P = kernel.film_parameters(face.width, face.curvature, face.offset, face.taper, 1e-6, 2.0,
+                               hdot, 0.01, 0.224e-6, p1, p2, False, 0.0, rf.N_GRID)
+    status, x_direct, q_direct = kernel.direct_inlet(P, h_in)
+    assert status == kernel.FILM
+    status, x_search, q_search = kernel.search_inlet(P, h_in)
+    assert status == kernel.FILM
     assert q_direct == pytest.approx(q_search, rel=2e-5)
     assert x_direct == pytest.approx(x_search, abs=0.1 * face.width / (rf.N_GRID - 1))
     assert (x_direct > 0.0) == (h_in < 0.65e-6)  # the thin supply sets a meniscus

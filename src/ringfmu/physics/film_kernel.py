@@ -5,11 +5,13 @@ The film is solved up to a hundred times per ring and step (load balance of six
 contacts), on a 401-node face grid; in numpy each solve is dominated by the calls, not
 by the arithmetic.  These numba kernels do the same arithmetic in one pass per grid:
 
-* :func:`direct_film`: the direct solution of ``ring_film.solve`` (flooded flux and
-  meniscus from the pressure integrals, seed 000 Eq. 2-5), the pressure from the inlet
-  with the Reynolds exit, load, friction and oil left.  Status FALLBACK where the
-  direct solution does not apply (several valleys of the shear flux, or an exit missed
-  by more than 2 % of the pressure range): the caller then searches, in numpy.
+* :func:`film`: ``ring_film.solve``.  The inlet (flooded flux or meniscus, seed 000
+  Eq. 2-5) comes from the pressure integrals on the face grid (:func:`direct_inlet`);
+  where that does not apply (several valleys of the shear flux, or an exit missed by
+  more than 2 % of the pressure range) from Brent's method on the exit mismatch
+  (:func:`search_inlet`).  Then the pressure from the inlet with the Reynolds exit,
+  load, friction and oil left.
+* :func:`sliding_film`: ``ring_film.solve_sliding``, the closed form where it applies.
 * :func:`closed_form_film`: the smooth closed form of seed 000 Eq. 3-5.
 * :func:`asperity_load`: Greenwood-Tripp load over the face (seed 003 Eq. 14-15).
 
@@ -26,7 +28,17 @@ from numba import njit
 from .roughness import F52, H_MIN, phi_s, phi_x
 
 FILM, UNTOUCHED, FALLBACK = 0, 1, 2
+#: above this h0 / sigma the flow factors differ from 1 by < 3 %: the smooth closed form serves
+SMOOTH_H = 6.0
 _JIT = dict(cache=True, nogil=True)
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(24)  # closed form's quadrature (frozen in)
+
+
+@njit(**_JIT)
+def _untouched(width, supply, h_in, p_lead, p_trail):
+    """The liner's oil passes the face without forming a film: (q1, xi1, xi2, W, F,
+    h_left, scraped, p_max)."""
+    return supply, width, width, 0.0, 0.0, h_in, 0.0, max(p_lead, p_trail)
 
 
 @njit(**_JIT)
@@ -137,85 +149,81 @@ def _meniscus(xi, r, R, B, m, q1, hdot, drop, x_min):
     return math.nan
 
 
+def _brent_for(residual):
+    """Brent's method as in scipy.optimize.brentq (its C source), for the compiled
+    ``residual(x, P)`` (P: its parameters): compiled code cannot call scipy."""
+    @njit(**_JIT)
+    def root(xa, xb, fa, fb, P, xtol, rtol):
+        """Root of residual in [xa, xb] with f(xa) = fa, f(xb) = fb of opposite signs."""
+        xpre, xcur, fpre, fcur = xa, xb, fa, fb
+        xblk = fblk = spre = scur = 0.0
+        if fpre == 0.0:
+            return xpre
+        if fcur == 0.0:
+            return xcur
+        for _ in range(100):
+            if fpre != 0.0 and fcur != 0.0 and (fpre < 0.0) != (fcur < 0.0):
+                xblk, fblk = xpre, fpre
+                spre = scur = xcur - xpre
+            if abs(fblk) < abs(fcur):
+                xpre, xcur, xblk = xcur, xblk, xcur
+                fpre, fcur, fblk = fcur, fblk, fcur
+            delta = 0.5 * (xtol + rtol * abs(xcur))
+            sbis = 0.5 * (xblk - xcur)
+            if fcur == 0.0 or abs(sbis) < delta:
+                return xcur
+            if abs(spre) > delta and abs(fcur) < abs(fpre):
+                if xpre == xblk:  # secant
+                    stry = -fcur * (xcur - xpre) / (fcur - fpre)
+                else:  # inverse quadratic
+                    dpre = (fpre - fcur) / (xpre - xcur)
+                    dblk = (fblk - fcur) / (xblk - xcur)
+                    stry = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
+                if 2.0 * abs(stry) < min(abs(spre), 3.0 * abs(sbis) - delta):
+                    spre, scur = scur, stry
+                else:
+                    spre = scur = sbis
+            else:
+                spre = scur = sbis
+            xpre, fpre = xcur, fcur
+            xcur += scur if abs(scur) > delta else (delta if sbis > 0.0 else -delta)
+            fcur = residual(xcur, P)
+        return xcur
+
+    return root
+
+
+# parameter vector of the exit mismatch (inlet search)
+(_W, _CURV, _OFF, _TAPER, _H0, _U, _HDOT, _MU, _SIG, _PL, _PT, _REV, _ALPHA, _N, _MODE,
+ _FIXED) = range(16)
+
+
 @njit(**_JIT)
-def direct_film(width, curvature, offset, taper, h0, U, hdot, mu, sigma, p_lead, p_trail, h_in,
-                rev, alpha, n):
-    """Film of ``ring_film.solve`` by the direct inlet.  Returns (status, q1, xi1, xi2, W,
-    F, h_left, scraped, p_max); status FILM, UNTOUCHED or FALLBACK."""
-    nothing = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    dx = width / (n - 1)
-    xi = np.empty(n)
-    w = np.empty(n)
-    a = np.empty(n)
-    s = np.empty(n)
-    for j in range(n):
-        xi[j] = j * dx
-    xi[n - 1] = width
-    for j in range(n):
-        h = gap(xi[j], h0, width, curvature, offset, taper, rev)
-        px, hs = _factors(h, sigma)
-        w[j] = 12.0 * mu / (px * h**3)
-        a[j] = 0.5 * U * (h + hs)
-        s[j] = a[j] + hdot * xi[j]
-    m = _single_valley(s)
-    if m < 0:
-        return (FALLBACK,) + nothing
-    B = np.zeros(n)
-    C = np.zeros(n)
-    for j in range(1, n):
-        step = xi[j] - xi[j - 1]
-        B[j] = B[j - 1] + 0.5 * (w[j] + w[j - 1]) * step
-        C[j] = C[j - 1] + 0.5 * (w[j] * s[j] + w[j - 1] * s[j - 1]) * step
-    drop = _reduced_drop(p_lead, p_trail, alpha)
-    h_edge = gap(0.0, h0, width, curvature, offset, taper, rev)
-    back = max(p_trail - p_lead, 0.0) * h_edge**3 / (12.0 * mu * 0.5 * width)
-    q_lo = -abs(hdot) * width - back
-    q_hi = 0.75 * U * h_edge + abs(hdot) * width
-    q_flooded = _flooded_flux(xi, s, B, C, m, drop)
-    if not q_lo <= q_flooded <= q_hi:
-        q_flooded = q_hi
-    supply = U * h_in
-    x_min = min(max(0.5 * width + (-offset if rev else offset), 0.0), width)
-    if q_flooded <= supply:
-        xi1, q1 = 0.0, q_flooded
-    else:
-        if 2.0 * h_in <= gap(x_min, h0, width, curvature, offset, taper, rev) or x_min == 0.0:
-            return (UNTOUCHED,) + nothing
-        xi1 = _meniscus(xi, s, C, B, m, supply, hdot, drop, x_min)
-        if math.isnan(xi1):
-            return (UNTOUCHED,) + nothing
-        q1 = supply
-    # pressure from the inlet on its own grid (the face grid when flooded)
-    p = np.empty(n)
-    dp = np.empty(n)
-    h_at = np.empty(n)
-    x = np.empty(n)
+def _pressure(xi1, q1, P, x, h, dp, p):
+    """Film pressure from the inlet xi1 with flux q1 on n nodes to the trailing edge
+    (``ring_film`` module docstring): fills the nodes x, gap h, gradient dp and pressure p
+    (Barus' law applied), and returns the Reynolds exit: the first node after the first
+    falling one where dp turns non-negative (the film ruptures), else the trailing edge."""
+    width, h0, U, hdot, mu, sigma = P[_W], P[_H0], P[_U], P[_HDOT], P[_MU], P[_SIG]
+    p1, alpha, n, rev = P[_PL], P[_ALPHA], int(P[_N]), P[_REV] != 0.0
     dx1 = (width - xi1) / (n - 1)
     for j in range(n):
-        if xi1 == 0.0:
-            x[j] = xi[j]
-            h_at[j] = gap(x[j], h0, width, curvature, offset, taper, rev)
-            w_j, a_j = w[j], a[j]
-        else:
-            x[j] = xi1 + j * dx1 if j < n - 1 else width
-            h_at[j] = gap(x[j], h0, width, curvature, offset, taper, rev)
-            px, hs = _factors(h_at[j], sigma)
-            w_j, a_j = 12.0 * mu / (px * h_at[j] ** 3), 0.5 * U * (h_at[j] + hs)
-        dp[j] = w_j * (a_j - (q1 - hdot * (x[j] - xi1)))
-    p[0] = p_lead
+        x[j] = xi1 + j * dx1 if j < n - 1 else width
+        h[j] = gap(x[j], h0, width, P[_CURV], P[_OFF], P[_TAPER], rev)
+        px, hs = _factors(h[j], sigma)
+        dp[j] = 12.0 * mu * (0.5 * U * (h[j] + hs) - (q1 - hdot * (x[j] - xi1))) / (px * h[j] ** 3)
+    p[0] = p1
     for j in range(1, n):
         p[j] = p[j - 1] + 0.5 * (dp[j] + dp[j - 1]) * (x[j] - x[j - 1])
-    if alpha != 0.0:  # Barus: the reduced pressure above is the isoviscous problem's
+    if alpha != 0.0:  # Barus: the pressure above is the reduced (isoviscous) one
         for j in range(n):
-            arg = 1.0 - alpha * (p[j] - p_lead)
+            arg = 1.0 - alpha * (p[j] - p1)
             if arg > 0.0:
-                p[j] = p_lead - math.log(arg) / alpha
+                p[j] = p1 - math.log(arg) / alpha
                 dp[j] = dp[j] / arg
-            else:
+            else:  # beyond 1/alpha the viscosity locks: a trial flux gets a huge pressure
                 p[j] = 1e30
                 dp[j] = 1e30
-    # Reynolds exit: the first node after the first falling one where dp turns non-negative
-    k = n - 1
     first_neg = -1
     for j in range(n):
         if dp[j] < 0.0:
@@ -224,20 +232,142 @@ def direct_film(width, curvature, offset, taper, h0, U, hdot, mu, sigma, p_lead,
     if first_neg >= 0:
         for j in range(first_neg, n):
             if not dp[j] < 0.0:
-                k = j
-                break
-    p_hi, p_lo = p[0], p[0]
-    for j in range(1, k + 1):
-        p_hi = max(p_hi, p[j])
-        p_lo = min(p_lo, p[j])
-    if abs(p[k] - p_trail) > 2e-2 * (p_hi - min(p_lo, p_trail)) + 1e-9 * p_trail:
-        return (FALLBACK,) + nothing
+                return j
+    return n - 1
+
+
+@njit(**_JIT)
+def _mismatch(v, P):
+    """p(exit) - p_trail for the flooded flux v (mode 0) or the meniscus xi1 = v taking
+    the flux P[_FIXED] (mode 1)."""
+    n = int(P[_N])
+    x, h, dp, p = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    if P[_MODE] == 0.0:
+        k = _pressure(0.0, v, P, x, h, dp, p)
+    else:
+        k = _pressure(v, P[_FIXED], P, x, h, dp, p)
+    return p[k] - P[_PT]
+
+
+_mismatch_root = _brent_for(_mismatch)
+
+
+@njit(**_JIT)
+def _bounds(P, h_in):
+    """Flux bounds of the flooded search, the supply and the profile minimum x_min."""
+    width, hdot, mu, rev = P[_W], P[_HDOT], P[_MU], P[_REV] != 0.0
+    h_edge = gap(0.0, P[_H0], width, P[_CURV], P[_OFF], P[_TAPER], rev)
+    # squeeze, or a higher gas pressure behind the face, can push oil out backwards at the
+    # inlet: the flux may be negative there (bounded by Poiseuille flow through the edge gap)
+    back = max(P[_PT] - P[_PL], 0.0) * h_edge**3 / (12.0 * mu * 0.5 * width)
+    q_lo = -abs(hdot) * width - back
+    q_hi = 0.75 * P[_U] * h_edge + abs(hdot) * width
+    x_min = min(max(0.5 * width + (-P[_OFF] if rev else P[_OFF]), 0.0), width)
+    return q_lo, q_hi, P[_U] * h_in, x_min
+
+
+@njit(**_JIT)
+def search_inlet(P, h_in):
+    """Inlet by root search on the exit mismatch, where the direct solution does not
+    apply: (status, xi1, q1), status FILM or UNTOUCHED."""
+    q_lo, q_hi, supply, x_min = _bounds(P, h_in)
+    P[_MODE] = 0.0
+    f_lo, f_hi = _mismatch(q_lo, P), _mismatch(q_hi, P)
+    q_flooded = q_hi
+    if np.sign(f_lo) != np.sign(f_hi):
+        q_flooded = _mismatch_root(q_lo, q_hi, f_lo, f_hi, P, 1e-20, 1e-10)
+    if q_flooded <= supply:
+        return FILM, 0.0, q_flooded
+    rev = P[_REV] != 0.0
+    if 2.0 * h_in <= gap(x_min, P[_H0], P[_W], P[_CURV], P[_OFF], P[_TAPER], rev) or x_min == 0.0:
+        return UNTOUCHED, 0.0, 0.0  # the liner's oil is thinner than half the gap
+    # partially flooded: the meniscus moves in until the gap takes just the supply
+    P[_MODE], P[_FIXED] = 1.0, supply
+    g_prev = _mismatch(0.0, P)
+    for j in range(16):
+        x0, x1 = j * x_min / 16.0, (j + 1) * x_min / 16.0
+        g = _mismatch(x1, P)
+        if np.sign(g_prev) != np.sign(g) or g_prev == 0.0:
+            return FILM, _mismatch_root(x0, x1, g_prev, g, P, 1e-15, 1e-12), supply
+        g_prev = g
+    return UNTOUCHED, 0.0, 0.0  # no meniscus position balances
+
+
+@njit(**_JIT)
+def direct_inlet(P, h_in):
+    """Inlet from the pressure integrals on the face grid (``ring_film._direct``):
+    (status, xi1, q1), status FILM, UNTOUCHED or FALLBACK (several valleys of s)."""
+    width, h0, U, hdot, mu, sigma = P[_W], P[_H0], P[_U], P[_HDOT], P[_MU], P[_SIG]
+    n, rev = int(P[_N]), P[_REV] != 0.0
+    dx = width / (n - 1)
+    xi, w, s = np.empty(n), np.empty(n), np.empty(n)
+    for j in range(n):
+        xi[j] = j * dx if j < n - 1 else width
+        h = gap(xi[j], h0, width, P[_CURV], P[_OFF], P[_TAPER], rev)
+        px, hs = _factors(h, sigma)
+        w[j] = 12.0 * mu / (px * h**3)
+        s[j] = 0.5 * U * (h + hs) + hdot * xi[j]
+    m = _single_valley(s)
+    if m < 0:
+        return FALLBACK, 0.0, 0.0
+    B, C = np.zeros(n), np.zeros(n)
+    for j in range(1, n):
+        step = xi[j] - xi[j - 1]
+        B[j] = B[j - 1] + 0.5 * (w[j] + w[j - 1]) * step
+        C[j] = C[j - 1] + 0.5 * (w[j] * s[j] + w[j - 1] * s[j - 1]) * step
+    drop = _reduced_drop(P[_PL], P[_PT], P[_ALPHA])
+    q_lo, q_hi, supply, x_min = _bounds(P, h_in)
+    q_flooded = _flooded_flux(xi, s, B, C, m, drop)
+    if not q_lo <= q_flooded <= q_hi:
+        q_flooded = q_hi
+    if q_flooded <= supply:
+        return FILM, 0.0, q_flooded
+    if 2.0 * h_in <= gap(x_min, h0, width, P[_CURV], P[_OFF], P[_TAPER], rev) or x_min == 0.0:
+        return UNTOUCHED, 0.0, 0.0
+    xi1 = _meniscus(xi, s, C, B, m, supply, hdot, drop, x_min)
+    if math.isnan(xi1):
+        return UNTOUCHED, 0.0, 0.0
+    return FILM, xi1, supply
+
+
+@njit(**_JIT)
+def film_parameters(width, curvature, offset, taper, h0, U, hdot, mu, sigma, p_lead, p_trail, rev,
+                    alpha, n):
+    """The parameter vector of the inlet functions."""
+    return np.array([width, curvature, offset, taper, h0, U, hdot, mu, sigma, p_lead, p_trail,
+                     1.0 if rev else 0.0, alpha, float(n), 0.0, 0.0])
+
+
+@njit(**_JIT)
+def film(width, curvature, offset, taper, h0, U, hdot, mu, sigma, p_lead, p_trail, h_in, rev,
+         alpha, n):
+    """``ring_film.solve``: (q1, xi1, xi2, W, F, h_left, scraped, p_max).  The direct
+    inlet where it applies and meets the exit condition within 2 % of the pressure
+    range, else the root search."""
+    P = film_parameters(width, curvature, offset, taper, h0, U, hdot, mu, sigma, p_lead, p_trail,
+                        rev, alpha, n)
+    supply = U * h_in
+    x, h, dp, p = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    status, xi1, q1 = direct_inlet(P, h_in)
+    if status == FILM:
+        k = _pressure(xi1, q1, P, x, h, dp, p)
+        p_hi, p_lo = p[:k + 1].max(), p[:k + 1].min()
+        # exact to the grid; far off, the film is one the direct solution does not cover
+        if abs(p[k] - p_trail) > 2e-2 * (p_hi - min(p_lo, p_trail)) + 1e-9 * p_trail:
+            status = FALLBACK
+    if status == FALLBACK:
+        status, xi1, q1 = search_inlet(P, h_in)
+        if status == FILM:
+            k = _pressure(xi1, q1, P, x, h, dp, p)
+    if status == UNTOUCHED:
+        return _untouched(width, supply, h_in, p_lead, p_trail)
+    # load above the gas pressure (linear over the face from p_lead to p_trail) and shear
     W, F, load_prev, tau_prev = 0.0, 0.0, 0.0, 0.0
     slope = (p_trail - p_lead) / width
     for j in range(k + 1):
         load = p[j] - (p_lead + slope * x[j])
-        mu_p = mu * math.exp(min(alpha * (p[j] - p_lead), 50.0)) if alpha != 0.0 else mu
-        tau = mu_p * U / h_at[j] + 0.5 * h_at[j] * dp[j]
+        mu_p = mu * math.exp(min(alpha * (p[j] - p_lead), 50.0)) if alpha != 0.0 else mu  # lock: capped
+        tau = mu_p * U / h[j] + 0.5 * h[j] * dp[j]  # on the ring surface, in the liner direction
         if j > 0:
             step = x[j] - x[j - 1]
             W += 0.5 * (load + load_prev) * step
@@ -246,7 +376,24 @@ def direct_film(width, curvature, offset, taper, h0, U, hdot, mu, sigma, p_lead,
     W += gas_outside(width, xi1, x[k], p_lead, p_trail)
     q_exit = q1 - hdot * (x[k] - xi1)
     h_left = q_exit / U if U > 0.0 else h_in
-    return FILM, q1, xi1, x[k], W, F, h_left, supply - q1, p_hi
+    return q1, xi1, x[k], W, F, h_left, supply - q1, p[:k + 1].max()
+
+
+@njit(**_JIT)
+def sliding_film(width, curvature, offset, taper, h0, U_down, mu, p_top, p_bottom, h_in, hdot,
+                 sigma, alpha, n):
+    """``ring_film.solve_sliding``: the film for the liner sliding at U_down (+ toward
+    the crankcase), F signed on the ring: the closed form where the surfaces act smooth
+    and nothing squeezes, else :func:`film`."""
+    down = U_down >= 0.0
+    p_lead, p_trail = (p_top, p_bottom) if down else (p_bottom, p_top)
+    if hdot == 0.0 and U_down != 0.0 and h0 > SMOOTH_H * sigma and taper == 0.0:
+        r = closed_form_film(width, curvature, offset, h0, abs(U_down), mu, p_lead, p_trail,
+                             h_in, not down, alpha)
+    else:
+        r = film(width, curvature, offset, taper, h0, abs(U_down), hdot, mu, sigma, p_lead,
+                 p_trail, h_in, not down, alpha, n)
+    return r[0], r[1], r[2], r[3], (r[4] if down else -r[4]), r[5], r[6], r[7]
 
 
 @njit(**_JIT)
@@ -282,60 +429,22 @@ def _exit_residual(t2, t1, hs, dp, k):
 
 
 @njit(**_JIT)
-def _residual(starved, x, c, hs, dp, k):
-    """Flooded: the exit t2 = x with h* from the exit condition, inlet c; starved: the
-    meniscus t1 = x, exit c."""
-    if starved:
+def _cf_residual(x, P):
+    """P = (starved, c, hs, dp, k).  Flooded: the exit t2 = x with h* from the exit
+    condition, inlet c; starved: the meniscus t1 = x, exit c, h* = hs h0."""
+    starved, c, hs, dp, k = P[0], P[1], P[2], P[3], P[4]
+    if starved != 0.0:
         return _exit_residual(c, x, hs, dp, k)
     return _exit_residual(x, c, 1.0 / math.cos(x) ** 2, dp, k)
 
 
-@njit(**_JIT)
-def _brent(starved, xa, xb, c, hs, dp, k, xtol, rtol):
-    """Root of :func:`_residual` in [xa, xb], a sign change given: Brent's method as in
-    scipy.optimize.brentq (its C source), which compiled code cannot call."""
-    xpre, xcur = xa, xb
-    fpre, fcur = _residual(starved, xpre, c, hs, dp, k), _residual(starved, xcur, c, hs, dp, k)
-    xblk = fblk = spre = scur = 0.0
-    if fpre == 0.0:
-        return xpre
-    if fcur == 0.0:
-        return xcur
-    for _ in range(100):
-        if fpre != 0.0 and fcur != 0.0 and (fpre < 0.0) != (fcur < 0.0):
-            xblk, fblk = xpre, fpre
-            spre = scur = xcur - xpre
-        if abs(fblk) < abs(fcur):
-            xpre, xcur, xblk = xcur, xblk, xcur
-            fpre, fcur, fblk = fcur, fblk, fcur
-        delta = 0.5 * (xtol + rtol * abs(xcur))
-        sbis = 0.5 * (xblk - xcur)
-        if fcur == 0.0 or abs(sbis) < delta:
-            return xcur
-        if abs(spre) > delta and abs(fcur) < abs(fpre):
-            if xpre == xblk:  # secant
-                stry = -fcur * (xcur - xpre) / (fcur - fpre)
-            else:  # inverse quadratic
-                dpre = (fpre - fcur) / (xpre - xcur)
-                dblk = (fblk - fcur) / (xblk - xcur)
-                stry = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
-            if 2.0 * abs(stry) < min(abs(spre), 3.0 * abs(sbis) - delta):
-                spre, scur = scur, stry
-            else:
-                spre = scur = sbis
-        else:
-            spre = scur = sbis
-        xpre, fpre = xcur, fcur
-        xcur += scur if abs(scur) > delta else (delta if sbis > 0.0 else -delta)
-        fcur = _residual(starved, xcur, c, hs, dp, k)
-    return xcur
+_cf_root = _brent_for(_cf_residual)
 
 
 @njit(**_JIT)
-def closed_form_film(width, curvature, offset, h0, U, mu, p_lead, p_trail, h_in, rev, alpha,
-                     gl_x, gl_w):
-    """``ring_film.solve_closed_form`` (seed 000 Eq. 3-5), load and shear by
-    Gauss-Legendre (nodes gl_x, weights gl_w on [-1, 1]).  Returns as :func:`direct_film`."""
+def closed_form_film(width, curvature, offset, h0, U, mu, p_lead, p_trail, h_in, rev, alpha):
+    """``ring_film.solve_closed_form`` (seed 000 Eq. 3-5), load and shear by 24-point
+    Gauss-Legendre.  Returns as :func:`film`."""
     b = width
     sq = math.sqrt(h0 / curvature)
     x_min = 0.5 * b + (-offset if rev else offset)
@@ -343,8 +452,10 @@ def closed_form_film(width, curvature, offset, h0, U, mu, p_lead, p_trail, h_in,
     k = 6.0 * mu * U * sq / h0**2
     dp = -(1.0 - math.exp(-alpha * (p_trail - p_lead))) / alpha if alpha != 0.0 else p_lead - p_trail
     t1 = ta
-    if tb > 1e-12 and _residual(False, 1e-12, ta, 0.0, dp, k) * _residual(False, tb, ta, 0.0, dp, k) < 0.0:
-        t2 = _brent(False, 1e-12, tb, ta, 0.0, dp, k, 1e-15, 1e-13)
+    P = np.array([0.0, ta, 0.0, dp, k])
+    f_lo, f_hi = _cf_residual(1e-12, P), _cf_residual(tb, P)
+    if tb > 1e-12 and f_lo * f_hi < 0.0:
+        t2 = _cf_root(1e-12, tb, f_lo, f_hi, P, 1e-15, 1e-13)
         hs = 1.0 / math.cos(t2) ** 2
     else:  # no rupture on the face: the film reaches the trailing edge at p2
         t2 = tb
@@ -354,17 +465,19 @@ def closed_form_film(width, curvature, offset, h0, U, mu, p_lead, p_trail, h_in,
     if q > supply:  # starved: the meniscus moves in
         hs = 2.0 * h_in / h0
         if hs <= 1.0 or (t2 >= tb and _exit_residual(tb, 0.0, hs, dp, k) > 0.0):
-            return UNTOUCHED, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+            return _untouched(b, supply, h_in, p_lead, p_trail)
         t2 = min(math.atan(math.sqrt(hs - 1.0)), tb)
         t1 = 0.0
-        if _residual(True, ta, t2, hs, dp, k) * _residual(True, 0.0, t2, hs, dp, k) < 0.0:
-            t1 = _brent(True, ta, 0.0, t2, hs, dp, k, 1e-15, 1e-13)
+        P = np.array([1.0, t2, hs, dp, k])
+        f_lo, f_hi = _cf_residual(ta, P), _cf_residual(0.0, P)
+        if f_lo * f_hi < 0.0:
+            t1 = _cf_root(ta, 0.0, f_lo, f_hi, P, 1e-15, 1e-13)
         q = supply
     W, F, p_max = 0.0, 0.0, max(p_lead, p_trail)
     half, mid = 0.5 * (t2 - t1), 0.5 * (t2 + t1)
-    for j in range(gl_x.shape[0]):
-        th = half * gl_x[j] + mid
-        wq = half * gl_w[j]
+    for j in range(_GL_X.shape[0]):
+        th = half * _GL_X[j] + mid
+        wq = half * _GL_W[j]
         c2 = math.cos(th) ** 2
         dx = sq / c2
         xi = sq * math.tan(th) + x_min
@@ -380,4 +493,4 @@ def closed_form_film(width, curvature, offset, h0, U, mu, p_lead, p_trail, h_in,
         F += (mu_p * U / h + 3.0 * mu_p * U * (h - hs * h0) / h**2) * dx * wq
     xi1, xi2 = sq * math.tan(t1) + x_min, sq * math.tan(t2) + x_min
     W += gas_outside(b, xi1, xi2, p_lead, p_trail)
-    return FILM, q, xi1, xi2, W, F, q / U, supply - q, p_max
+    return q, xi1, xi2, W, F, q / U, supply - q, p_max

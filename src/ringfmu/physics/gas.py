@@ -1,8 +1,6 @@
 """Thermodynamic properties of the cylinder charge."""
 from __future__ import annotations
 
-import numpy as np
-
 #: Specific gas constant of air [J/(kg K)].
 R_AIR = 287.05
 

@@ -10,12 +10,10 @@ plus asperity friction zeta * W_a with zeta = 0.17 (seed 003 §3.3); power |F U|
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
-from scipy.optimize import brentq
 
-from . import film_kernel, ring_film, roughness
+from . import contact_kernel, film_kernel, ring_film, roughness
 
 
 @dataclass(frozen=True)
@@ -57,7 +55,10 @@ class Contact:
     film: ring_film.FilmSolution | None
 
 
-def asperity_load(profile: ring_film.FaceProfile, h0: float, s: Surfaces, n: int = 201) -> float:
+ASPERITY_NODES = 201
+
+
+def asperity_load(profile: ring_film.FaceProfile, h0: float, s: Surfaces, n: int = ASPERITY_NODES) -> float:
     """Asperity contact load over the face [N/m]: the trapezoidal integral of
     :func:`ringfmu.physics.roughness.asperity_pressure` on n nodes."""
     return film_kernel.asperity_load(profile.width, profile.curvature, profile.offset,
@@ -66,7 +67,7 @@ def asperity_load(profile: ring_film.FaceProfile, h0: float, s: Surfaces, n: int
 
 
 #: below this sliding speed the squeeze film of the approaching ring is resolved [m/s]
-U_SQUEEZE = 1.0
+U_SQUEEZE = contact_kernel.U_SQUEEZE
 
 
 def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max=50e-6,
@@ -103,40 +104,18 @@ def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max
     """
     if not load > 0.0:
         raise ValueError(f"face load = {load:g} N/m must be positive: the ring has left the liner")
-
-    squeeze = h_prev is not None and dt and abs(U_down) < U_SQUEEZE
-
-    solved = {}  # the bracket's ends, brentq's own evaluations and the result meet again
-
-    def parts(h0):
-        if h0 not in solved:
-            hdot = (h0 - h_prev) / dt if squeeze else 0.0
-            film = (ring_film.solve_sliding(profile, h0, U_down, mu, p_top, p_bottom, h_in,
-                                            hdot=hdot, sigma=s.sigma, alpha=alpha)
-                    if U_down != 0.0 or hdot != 0.0 else None)
-            solved[h0] = (film.W if film else 0.0), asperity_load(profile, h0, s), film
-        return solved[h0]
-
-    def residual(log_h):
-        W_h, W_a, _ = parts(math.exp(log_h))
-        return W_h + W_a - load
-
-    lo, hi = math.log(0.05 * s.sigma), math.log(h_max)
-    bracket = None
-    if guess is not None and 0.05 * s.sigma < guess < h_max:
-        for width in (0.02, 0.3):  # the film changes little over one step: a narrow bracket first
-            a, b = max(math.log(guess) - width, lo), min(math.log(guess) + width, hi)
-            if residual(a) > 0.0 > residual(b):
-                bracket = (a, b)
-                break
-    if bracket is None:
-        if residual(hi) > 0.0:
-            raise ValueError(f"face load = {load:g} N/m is carried with more than {h_max:g} m of film")
-        if residual(lo) < 0.0:
-            raise ValueError(f"face load = {load:g} N/m exceeds what asperities carry at 0.05 sigma")
-        bracket = (lo, hi)
-    h0 = math.exp(brentq(residual, *bracket, xtol=1e-10))  # h0 to 1e-10 relative
-    W_h, W_a, film = parts(h0)
+    squeeze = bool(h_prev is not None and dt and abs(U_down) < U_SQUEEZE)
+    P = contact_kernel.parameters(
+        profile.width, profile.curvature, profile.offset, profile.taper, load, U_down, mu, p_top,
+        p_bottom, h_in, s.sigma, roughness.asperity_prefactor(s.sigma, s.eta, s.beta, s.E_c),
+        h_prev if squeeze else 0.0, dt if squeeze else 0.0, squeeze, alpha, ring_film.N_GRID,
+        ASPERITY_NODES)
+    status, h0, W_h, W_a, film = contact_kernel.contact(P, -1.0 if guess is None else guess, h_max)
+    if status == contact_kernel.TOO_THICK:
+        raise ValueError(f"face load = {load:g} N/m is carried with more than {h_max:g} m of film")
+    if status == contact_kernel.OVERLOAD:
+        raise ValueError(f"face load = {load:g} N/m exceeds what asperities carry at 0.05 sigma")
+    film = ring_film.FilmSolution(*film[1:]) if film[0] >= 0 else None
     sign = 1.0 if U_down > 0 else -1.0 if U_down < 0 else 0.0
     friction = (film.F if film else 0.0) + sign * s.zeta * W_a
     return Contact(h0, W_h, W_a, friction, abs(friction * U_down), film)
