@@ -152,7 +152,6 @@ def _meniscus(xi, r, R, B, m, q1, hdot, drop, x_min):
 def _brent_for(residual):
     """Brent's method as in scipy.optimize.brentq (its C source), for the compiled
     ``residual(x, P)`` (P: its parameters): compiled code cannot call scipy."""
-    @njit(**_JIT)
     def root(xa, xb, fa, fb, P, xtol, rtol):
         """Root of residual in [xa, xb] with f(xa) = fa, f(xb) = fb of opposite signs."""
         xpre, xcur, fpre, fcur = xa, xb, fa, fb
@@ -190,7 +189,10 @@ def _brent_for(residual):
             fcur = residual(xcur, P)
         return xcur
 
-    return root
+    # numba's disk cache keys on the qualified name: each residual's root needs its own
+    origin = residual.py_func
+    root.__name__ = root.__qualname__ = f"brent_root_of_{origin.__module__.rsplit('.', 1)[-1]}{origin.__name__}"
+    return njit(**_JIT)(root)
 
 
 # parameter vector of the exit mismatch (inlet search)
