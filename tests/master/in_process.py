@@ -40,7 +40,7 @@ class SlaveAsFMU:
         pass
 
 
-def open_in_process(name, path, workdir, start_values) -> Unit:
+def open_in_process(name, path, start_values) -> Unit:
     """What cosim._open does, with the slave object in place of the FMU binary."""
     md = read_model_description(path)
     fmu = SlaveAsFMU(name)

@@ -25,20 +25,19 @@ resumed; the resumed run equals the uninterrupted one.
 from __future__ import annotations
 
 import pickle
-import shutil
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from fmpy import extract, read_model_description
+from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 from tqdm import tqdm
 
 from ..fmi.build import ensure_built
 from .results import LOC_SOURCES
 from .scenario import Scenario
+from .unpacked import unpacked
 
 
 @dataclass
@@ -104,10 +103,9 @@ def _set(fmu: FMU2Slave, var, value):
     setter([var.valueReference], [value])
 
 
-def _open(name, path, workdir, start_values) -> Unit:
+def _open(name, path, start_values) -> Unit:
     md = read_model_description(path)
-    unzipped = extract(path, unzipdir=f"{workdir}/{name}")
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unpacked(path),
                     modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
     fmu.instantiate(loggingOn=False, callbacks=None)
     fmu.setupExperiment(startTime=0.0)
@@ -140,11 +138,10 @@ class Master:
             raise ValueError(f"driver recorded at {driver.step_deg:g} deg cannot drive a run at "
                              f"{scenario.step_deg:g} deg")
         paths = paths or ensure_built(fmu_dir, scenario.units)  # paths: FMUs as they are
-        self.workdir = tempfile.mkdtemp(prefix="ringfmu_run_")
         self.units: list[Unit] = []
         opener = opener or _open  # a test may put an in-process reference behind the same calls
         for name in scenario.units:
-            self.units.append(opener(name, str(paths[name]), self.workdir, scenario.start_values[name]))
+            self.units.append(opener(name, str(paths[name]), scenario.start_values[name]))
         by_name = {u.name: u for u in self.units}
         self.links = [(by_name[s], so, by_name[d], by_name[d].variables[di].valueReference)
                       for s, so, d, di in scenario.connections if s in by_name and d in by_name]
@@ -350,7 +347,6 @@ class Master:
         for u in self.units:
             if not u.pooled:
                 u.fmu.freeInstance()
-        shutil.rmtree(self.workdir, ignore_errors=True)
 
 
 def _cycle_difference(a, b, keys, index):

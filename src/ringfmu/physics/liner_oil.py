@@ -192,7 +192,10 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
                 extra = max(h_left * L - available, 0.0)
                 released["supplied"][t] += extra
                 available += extra
-            left = h_left * L
+            # never more than it has, in floating point too (h_in = available / L rounds):
+            # the carried oil and every release stay >= 0
+            left = min(h_left * L, available)
+            h_left = left / L
             h[t] += frac * (h_left - h[t])
             new_carried = available - left
             if i == 2:  # the oil ring returns what it scrapes to the crankcase at once

@@ -2,8 +2,8 @@
 processes by default (pythonfmu units share their worker's interpreter), or an existing
 cluster by its scheduler address.
 
-The FMU files travel to the workers once (scattered), are written and extracted once
-per worker and their instances reused with fmi2Reset (:mod:`.pool`).  Results are
+The FMU files travel to the workers once (scattered), are written once per worker,
+unpacked once per machine and their instances reused with fmi2Reset (:mod:`.pool`).  Results are
 stored as they arrive (:mod:`.store`); finished arrangements are never recomputed; a
 failed task is retried (``retries``), then recorded as failed while the rest go on.
 """

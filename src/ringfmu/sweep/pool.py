@@ -1,17 +1,17 @@
-"""FMU instances kept per worker process: each FMU is extracted once and its instance
+"""FMU instances kept per worker process: each FMU is unpacked once per machine
+(:mod:`ringfmu.master.unpacked`, which keeps its compiled kernels) and its instance
 reused with fmi2Reset, so that a sweep task pays only for simulating."""
 from __future__ import annotations
 
-import tempfile
 
-from fmpy import calloc, extract, free, read_model_description
+from fmpy import calloc, free, read_model_description
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 
 from ..master import cosim
+from ..master.unpacked import unpacked
 
 _POOL: dict = {}  # FMU path -> (model description, instance)
-_DIR = None
 #: the units' log messages since the last take_log() (the reason of an fmi2Error)
 _LOG: list = []
 
@@ -34,14 +34,11 @@ def take_log() -> list:
     return out
 
 
-def opener(name, path, workdir, start_values) -> cosim.Unit:
+def opener(name, path, start_values) -> cosim.Unit:
     """:func:`ringfmu.master.cosim` opener that takes the instance from the pool."""
-    global _DIR
     if path not in _POOL:
-        _DIR = _DIR or tempfile.mkdtemp(prefix="ringfmu_pool_")
         md = read_model_description(path)
-        unzipped = extract(path, unzipdir=f"{_DIR}/{len(_POOL)}_{name}")
-        fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipped,
+        fmu = FMU2Slave(guid=md.guid, unzipDirectory=unpacked(path),
                         modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
         fmu.instantiate(loggingOn=False, callbacks=_CALLBACKS)
         _POOL[path] = (md, fmu)
