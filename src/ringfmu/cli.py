@@ -94,7 +94,11 @@ def _sweep(args):
     print(f"{len(rows)} of {len(arrs)} arrangements done, {len(res['failures'])} failed this run")
     for r in table:
         print(f"  {r['mechanism']:>13}: {r['min [g/h]']:.3g} - {r['max [g/h]']:.3g} g/h "
-              f"({r['min [g/kWh]']:.3g} - {r['max [g/kWh]']:.3g} g/kWh)")
+              f"({r['min [g/kWh]']:.3g} - {r['max [g/kWh]']:.3g} g/kWh) over "
+              f"{r['arrangements']} arrangements")
+    unknown = [r for r in rows if r.get("transport_error")]
+    for r in unknown:  # scraping known, reverse flow not
+        print(f"  oil transport failed at {r['key']}: {r['transport_error'].split(' | ')[-1]}")
     for f in res["failures"]:
         print(f"  failed {f['key']}: {f['error'].splitlines()[-1]}")
     written = (report.write_ranges(table, out / "ranges.csv"), report.write_rows(rows, out / "arrangements.csv"),

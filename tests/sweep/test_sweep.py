@@ -112,3 +112,22 @@ def test_killing_a_worker_mid_sweep_still_completes_every_arrangement(serial, tm
         killer.join()
     keys = [r["key"] for r in _lines(out)]
     assert sorted(keys) == sorted(a.key for a in arrs), res["failures"]
+
+
+def test_a_failed_oil_transport_keeps_the_scraping_of_its_arrangement(tmp_path):
+    """Near alignment of the oil ring gap with the second ring gap (140 vs 130 deg) the
+    top ring scrapes some 5 g/h of streak oil onto the second land, all at one point:
+    the land floods there within the first cycle, outside seed 000 Eq. 15.  The
+    arrangement keeps its scraping; its reverse flow (hence total) is unknown."""
+    settings = stages.Settings(step_deg=2.0, baseline_cycles=1, transport_cycles=1,
+                               transport_step_deg=2.0)
+    arr = arrangements.Arrangement(0.0, 130.0, 140.0)
+    res = engine.run(SCENARIO, [arr], tmp_path, settings, serial=True, progress=False)
+    assert not res["failures"]
+    (row,) = res["rows"]
+    assert row["to_land2"] > settings.threshold
+    assert "flooded" in row["transport_error"] and "OilTransport" in row["transport_error"]
+    assert row["reverse_flow"] != row["reverse_flow"]  # NaN: not computed
+    assert row["up_scraping"] > 0.0 and not row["transport"]
+    table = {r["mechanism"]: r for r in report.ranges(res["rows"], res["baseline"], SCENARIO)}
+    assert "total" not in table and table["up_scraping"]["arrangements"] == 1

@@ -10,6 +10,7 @@ failed task is retried (``retries``), then recorded as failed while the rest go 
 from __future__ import annotations
 
 import hashlib
+import math
 import logging
 import tempfile
 from dataclasses import asdict
@@ -40,13 +41,14 @@ def task(sc, settings, arr, driver, blobs) -> dict:
     raised with what the unit logged."""
     pool.take_log()
     try:
-        return stages.arrangement(sc, settings, arr, driver, _materialize(blobs), opener=pool.opener)
+        return stages.arrangement(sc, settings, arr, driver, _materialize(blobs), opener=pool.opener,
+                                 log=pool.take_log)
     except Exception as err:
         raise RuntimeError(f"arrangement {arr.key}: {err}; " + " | ".join(pool.take_log())) from None
 
 
 def _postfix(rows, failed, base):
-    totals = [report.total(r, base) * stages.G_PER_H for r in rows]
+    totals = [t for t in (report.total(r, base) * stages.G_PER_H for r in rows) if math.isfinite(t)]
     rng = f"{min(totals):.3g}-{max(totals):.3g} g/h" if totals else "-"
     return {"failed": failed, "LOC": rng}
 

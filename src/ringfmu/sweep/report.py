@@ -24,13 +24,19 @@ def _mechanism(row, base, name):
 
 def ranges(rows, base, sc) -> list[dict]:
     """Per mechanism and for the total: least and most LOC over the arrangements, in g/h
-    and g/kWh of indicated power, with the arrangement that gives each."""
+    and g/kWh of indicated power, with the arrangement that gives each and how many
+    arrangements it is taken over (those whose oil transport failed have no reverse
+    flow, hence no total)."""
     power_kw = base["imep"] * sc.displacement * sc.speed / (4.0 * math.pi) / 1e3
     out = []
     for name in (*MECHANISMS, "total"):
-        values = [total(r, base) if name == "total" else _mechanism(r, base, name) for r in rows]
-        lo, hi = int(np.argmin(values)), int(np.argmax(values))
-        out.append({"mechanism": name,
+        values = np.array([total(r, base) if name == "total" else _mechanism(r, base, name)
+                           for r in rows])
+        known = np.isfinite(values)
+        if not known.any():
+            continue
+        lo, hi = int(np.nanargmin(values)), int(np.nanargmax(values))
+        out.append({"mechanism": name, "arrangements": int(known.sum()),
                     "min [g/h]": values[lo] * G_PER_H, "max [g/h]": values[hi] * G_PER_H,
                     "min [g/kWh]": values[lo] * G_PER_H / power_kw,
                     "max [g/kWh]": values[hi] * G_PER_H / power_kw,
@@ -54,10 +60,12 @@ def write_rows(rows, path) -> Path:
     with path.open("w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["phi1 [deg]", "phi2 [deg]", "phi3 [deg]", *(f"{k} [g/h]" for k in rate),
-                    "P_fric1 [W]", "P_fric2 [W]", "P_fric3 [W]", "transport [-]"])
+                    "P_fric1 [W]", "P_fric2 [W]", "P_fric3 [W]", "transport [-]",
+                    "transport error"])
         for r in sorted(rows, key=lambda r: (r["phi1"], r["phi2"], r["phi3"])):
             w.writerow([r["phi1"], r["phi2"], r["phi3"], *(r[k] * G_PER_H for k in rate),
-                        r["P_fric1"], r["P_fric2"], r["P_fric3"], int(r["transport"])])
+                        r["P_fric1"], r["P_fric2"], r["P_fric3"], int(r["transport"]),
+                        r.get("transport_error", "")])
     return path
 
 

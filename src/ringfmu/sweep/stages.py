@@ -15,6 +15,8 @@ C. *Oil transport* (only where that supply exceeds a threshold, seed 000: 1 g/h)
 """
 from __future__ import annotations
 
+import math
+
 import time
 from dataclasses import dataclass, replace
 
@@ -70,8 +72,12 @@ def _merged(a: cosim.Recording, b: cosim.Recording) -> cosim.Recording:
                            a.step_deg)
 
 
-def arrangement(sc, settings: Settings, arr, driver: cosim.Recording, paths, opener=None) -> dict:
-    """Stages B and C for one arrangement: LOC by mechanism [kg/s] and what led to it."""
+def arrangement(sc, settings: Settings, arr, driver: cosim.Recording, paths, opener=None,
+                log=list) -> dict:
+    """Stages B and C for one arrangement: LOC by mechanism [kg/s] and what led to it.
+
+    A failed stage C keeps stage B's results: reverse flow is then NaN (unknown) and
+    ``transport_error`` holds the error with what the units logged (``log()``)."""
     t0 = time.perf_counter()
     gaps = {f"phi_gap{i}": phi for i, phi in enumerate((arr.phi1, arr.phi2, arr.phi3), start=1)}
     sub = _with(sc.subsystem(SCRAPING, step_deg=settings.step_deg), "RingDynamics", gaps)
@@ -88,10 +94,15 @@ def arrangement(sc, settings: Settings, arr, driver: cosim.Recording, paths, ope
         sub = _with(sc.subsystem(TRANSPORT, step_deg=settings.step_deg,
                                  slow_step_deg=settings.transport_step_deg), "OilTransport",
                     {"phi_gap1": arr.phi1, "phi_gap2": arr.phi2, "phi_supply": arr.phi3})
-        res = cosim.run(sub, cycles=settings.transport_cycles, progress=False, trace_cycles=0,
-                        opener=opener, driver=_merged(driver, res["recording"]), paths=paths)
-        last = res["cycles"][-1]
-        out.update(reverse_flow=last["OilTransport.mdot_loc_gap1"],
-                   oil_land2=last["OilTransport.m_oil_land2@end"], transport=True)
+        log()
+        try:
+            res = cosim.run(sub, cycles=settings.transport_cycles, progress=False, trace_cycles=0,
+                            opener=opener, driver=_merged(driver, res["recording"]), paths=paths)
+        except Exception as err:
+            out.update(reverse_flow=math.nan, transport_error=" | ".join([str(err), *log()]))
+        else:
+            last = res["cycles"][-1]
+            out.update(reverse_flow=last["OilTransport.mdot_loc_gap1"],
+                       oil_land2=last["OilTransport.m_oil_land2@end"], transport=True)
     out["seconds"] = time.perf_counter() - t0
     return out
