@@ -116,7 +116,7 @@ def test_direct_inlet_equals_the_root_search_of_the_exit_condition(h_in, hdot, p
     kernel = rf.film_kernel
     P = kernel.film_parameters(face.width, face.curvature, face.offset, face.taper, 1e-6, 2.0,
                                hdot, 0.01, 0.224e-6, p1, p2, False, 0.0, rf.N_GRID)
-    status, x_direct, q_direct = kernel.direct_inlet(P, h_in)
+    status, x_direct, q_direct = kernel.direct_inlet(P, h_in, *(np.empty(rf.N_GRID) for _ in range(4)))
     assert status == kernel.FILM
     status, x_search, q_search = kernel.search_inlet(P, h_in)
     assert status == kernel.FILM

@@ -201,19 +201,39 @@ def _brent_for(residual):
 
 
 @njit(**_JIT)
-def _pressure(xi1, q1, P, x, h, dp, p):
+def _face(P, x, h, w, a):
+    """The face grid: nodes x, gap h, resistance w = 12 mu / (phi_x h^3) and shear flux
+    a = U (h + sigma phi_s) / 2, so that dp/dxi = w (a - q)."""
+    width, n, rev = P[_W], int(P[_N]), P[_REV] != 0.0
+    dx = width / (n - 1)
+    for j in range(n):
+        x[j] = j * dx if j < n - 1 else width
+        h[j] = gap(x[j], P[_H0], width, P[_CURV], P[_OFF], P[_TAPER], rev)
+        px, hs = _factors(h[j], P[_SIG])
+        w[j] = 12.0 * P[_MU] / (px * h[j] ** 3)
+        a[j] = 0.5 * P[_U] * (h[j] + hs)
+
+
+@njit(**_JIT)
+def _pressure(xi1, q1, P, x, h, dp, p, w, a, on_face):
     """Film pressure from the inlet xi1 with flux q1 on n nodes to the trailing edge
     (``ring_film`` module docstring): fills the nodes x, gap h, gradient dp and pressure p
     (Barus' law applied), and returns the Reynolds exit: the first node after the first
-    falling one where dp turns non-negative (the film ruptures), else the trailing edge."""
+    falling one where dp turns non-negative (the film ruptures), else the trailing edge.
+    ``on_face``: x, h, w, a hold the face grid (:func:`_face`) and the inlet is the
+    leading edge, whose grid it is."""
     width, h0, U, hdot, mu, sigma = P[_W], P[_H0], P[_U], P[_HDOT], P[_MU], P[_SIG]
     p1, alpha, n, rev = P[_PL], P[_ALPHA], int(P[_N]), P[_REV] != 0.0
-    dx1 = (width - xi1) / (n - 1)
-    for j in range(n):
-        x[j] = xi1 + j * dx1 if j < n - 1 else width
-        h[j] = gap(x[j], h0, width, P[_CURV], P[_OFF], P[_TAPER], rev)
-        px, hs = _factors(h[j], sigma)
-        dp[j] = 12.0 * mu * (0.5 * U * (h[j] + hs) - (q1 - hdot * (x[j] - xi1))) / (px * h[j] ** 3)
+    if on_face and xi1 == 0.0:
+        for j in range(n):
+            dp[j] = w[j] * (a[j] - (q1 - hdot * x[j]))
+    else:
+        dx1 = (width - xi1) / (n - 1)
+        for j in range(n):
+            x[j] = xi1 + j * dx1 if j < n - 1 else width
+            h[j] = gap(x[j], h0, width, P[_CURV], P[_OFF], P[_TAPER], rev)
+            px, hs = _factors(h[j], sigma)
+            dp[j] = 12.0 * mu * (0.5 * U * (h[j] + hs) - (q1 - hdot * (x[j] - xi1))) / (px * h[j] ** 3)
     p[0] = p1
     for j in range(1, n):
         p[j] = p[j - 1] + 0.5 * (dp[j] + dp[j - 1]) * (x[j] - x[j - 1])
@@ -245,9 +265,9 @@ def _mismatch(v, P):
     n = int(P[_N])
     x, h, dp, p = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     if P[_MODE] == 0.0:
-        k = _pressure(0.0, v, P, x, h, dp, p)
+        k = _pressure(0.0, v, P, x, h, dp, p, dp, dp, False)
     else:
-        k = _pressure(v, P[_FIXED], P, x, h, dp, p)
+        k = _pressure(v, P[_FIXED], P, x, h, dp, p, dp, dp, False)
     return p[k] - P[_PT]
 
 
@@ -296,19 +316,14 @@ def search_inlet(P, h_in):
 
 
 @njit(**_JIT)
-def direct_inlet(P, h_in):
-    """Inlet from the pressure integrals on the face grid (``ring_film._direct``):
-    (status, xi1, q1), status FILM, UNTOUCHED or FALLBACK (several valleys of s)."""
-    width, h0, U, hdot, mu, sigma = P[_W], P[_H0], P[_U], P[_HDOT], P[_MU], P[_SIG]
+def direct_inlet(P, h_in, xi, h, w, a):
+    """Inlet from the pressure integrals on the face grid (module docstring of
+    ``ring_film``), which it leaves in xi, h, w, a (:func:`_face`): (status, xi1, q1),
+    status FILM, UNTOUCHED or FALLBACK (several valleys of s)."""
+    width, h0, hdot = P[_W], P[_H0], P[_HDOT]
     n, rev = int(P[_N]), P[_REV] != 0.0
-    dx = width / (n - 1)
-    xi, w, s = np.empty(n), np.empty(n), np.empty(n)
-    for j in range(n):
-        xi[j] = j * dx if j < n - 1 else width
-        h = gap(xi[j], h0, width, P[_CURV], P[_OFF], P[_TAPER], rev)
-        px, hs = _factors(h, sigma)
-        w[j] = 12.0 * mu / (px * h**3)
-        s[j] = 0.5 * U * (h + hs) + hdot * xi[j]
+    _face(P, xi, h, w, a)
+    s = a + hdot * xi
     m = _single_valley(s)
     if m < 0:
         return FALLBACK, 0.0, 0.0
@@ -349,10 +364,10 @@ def film(width, curvature, offset, taper, h0, U, hdot, mu, sigma, p_lead, p_trai
     P = film_parameters(width, curvature, offset, taper, h0, U, hdot, mu, sigma, p_lead, p_trail,
                         rev, alpha, n)
     supply = U * h_in
-    x, h, dp, p = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    status, xi1, q1 = direct_inlet(P, h_in)
+    x, h, w, a, dp, p = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    status, xi1, q1 = direct_inlet(P, h_in, x, h, w, a)
     if status == FILM:
-        k = _pressure(xi1, q1, P, x, h, dp, p)
+        k = _pressure(xi1, q1, P, x, h, dp, p, w, a, True)
         p_hi, p_lo = p[:k + 1].max(), p[:k + 1].min()
         # exact to the grid; far off, the film is one the direct solution does not cover
         if abs(p[k] - p_trail) > 2e-2 * (p_hi - min(p_lo, p_trail)) + 1e-9 * p_trail:
@@ -360,7 +375,7 @@ def film(width, curvature, offset, taper, h0, U, hdot, mu, sigma, p_lead, p_trai
     if status == FALLBACK:
         status, xi1, q1 = search_inlet(P, h_in)
         if status == FILM:
-            k = _pressure(xi1, q1, P, x, h, dp, p)
+            k = _pressure(xi1, q1, P, x, h, dp, p, w, a, False)
     if status == UNTOUCHED:
         return _untouched(width, supply, h_in, p_lead, p_trail)
     # load above the gas pressure (linear over the face from p_lead to p_trail) and shear
