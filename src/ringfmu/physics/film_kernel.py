@@ -467,7 +467,7 @@ def closed_form_film(width, curvature, offset, h0, U, mu, p_lead, p_trail, h_in,
     x_min = 0.5 * b + (-offset if rev else offset)
     ta, tb = math.atan((0.0 - x_min) / sq), math.atan((b - x_min) / sq)
     k = 6.0 * mu * U * sq / h0**2
-    dp = -(1.0 - math.exp(-alpha * (p_trail - p_lead))) / alpha if alpha != 0.0 else p_lead - p_trail
+    dp = -_reduced_drop(p_lead, p_trail, alpha)  # the closed form holds for the reduced pressure
     t1 = ta
     P = np.array([0.0, ta, 0.0, dp, k])
     f_lo, f_hi = _cf_residual(1e-12, P), _cf_residual(tb, P)

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-
 from . import contact_kernel, film_kernel, ring_film, roughness
 
 

@@ -10,8 +10,8 @@ failed task is retried (``retries``), then recorded as failed while the rest go 
 from __future__ import annotations
 
 import hashlib
-import math
 import logging
+import math
 import tempfile
 from dataclasses import asdict
 from pathlib import Path

@@ -3,7 +3,6 @@
 reused with fmi2Reset, so that a sweep task pays only for simulating."""
 from __future__ import annotations
 
-
 from fmpy import calloc, free, read_model_description
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
