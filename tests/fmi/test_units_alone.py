@@ -81,3 +81,20 @@ def test_crankshaft_reference_balances_the_kinetic_energy():
     np.testing.assert_allclose(ref["E_kin"] - ref["E_kin"][0], work, rtol=0, atol=1e-9 * ref["E_kin"][0])
     assert np.abs(ref["omega"] / (2000 * np.pi / 30) - 1).max() < 0.05
     assert ref["W_fric"][-1] == pytest.approx(80.0 * 0.06, rel=0.02)  # 80 W for one cycle
+
+
+def test_lubrication_base_track_and_streak_alone_add_up_to_both(fmu_dir):
+    """The liner tracks share nothing: every output of RingLinerLubrication simulated on
+    the base track only plus the streak only is the output of both tracks together."""
+    from .alone import CASES
+
+    case = CASES["RingLinerLubrication"]
+    path = str(fmu_dir / "RingLinerLubrication.fmu")
+    run = lambda tracks: simulate_fmu(path, **{**case, "start_values": {
+        **case["start_values"], "tracks": tracks}})
+    both, base, streak = run("both"), run("base"), run("streak")
+    assert np.abs(streak["h_min_streak1"]).max() > 0.0 and np.abs(base["h_min1"]).max() > 0.0
+    for col in both.dtype.names[1:]:
+        scale = max(np.abs(both[col]).max(), 1e-30)
+        np.testing.assert_allclose(base[col] + streak[col], both[col], rtol=1e-12,
+                                   atol=1e-12 * scale, err_msg=col)

@@ -56,6 +56,27 @@ def test_gap_arrangement_changes_the_streak_scraping(serial):
     assert table["vaporization"]["min [g/h]"] == table["vaporization"]["max [g/h]"] > 0.0
 
 
+def test_base_track_once_plus_streak_equals_both_tracks_together(serial):
+    """Stage B simulates only the streak, with the rings' friction and the base track
+    from stage A: the tracks share nothing and the rings move as they did there, so the
+    sum is what ring dynamics coupled to both tracks gives, to round-off."""
+    from ringfmu.master import cosim
+
+    _, res = serial
+    rows = {r["key"]: r for r in res["rows"]}
+    for arr in ARRS[:2]:
+        gaps = {f"phi_gap{i}": p for i, p in enumerate((arr.phi1, arr.phi2, arr.phi3), start=1)}
+        sub = stages._with(SCENARIO.subsystem(stages.SCRAPING, step_deg=SETTINGS.step_deg),
+                           "RingDynamics", gaps)
+        both = cosim.run(sub, cycles=SETTINGS.scraping_cycles, progress=False, trace_cycles=0,
+                         driver=res["baseline"]["recording"])["cycles"][-1]
+        for key, name in (("up_scraping", "mdot_up_scrape1"), ("down_scraping", "mdot_down_scrape1"),
+                          ("to_land2", "mdot_to_land2"), ("P_fric1", "P_fric1"), ("P_fric3", "P_fric3")):
+            ref = both[f"RingLinerLubrication.{name}"]
+            assert rows[arr.key][key] == pytest.approx(ref, rel=1e-12, abs=1e-20), (arr.key, key)
+        assert rows[arr.key]["to_land2"] > 0.0
+
+
 def test_two_dask_workers_give_the_serial_result(serial, tmp_path):
     folder, ref = serial
     res = engine.run(SCENARIO, ARRS, _seeded(tmp_path, folder), SETTINGS, workers=2, progress=False)

@@ -59,12 +59,44 @@ class Unit:
 
 @dataclass
 class Recording:
-    """One cycle of some units' outputs, step by step (what those units handed on after
-    each step of the cycle); drives a subsystem in their place (``Master(driver=...)``)."""
+    """Some units' outputs step by step (what those units handed on after each step);
+    drives a subsystem in their place (``Master(driver=...)``): step k of a run gets
+    ``steps[k % len(steps)]``, so one cycle repeats (the periodic state of the units
+    left out) and a recording from the start of a run replays that run."""
 
     keys: dict  # unit -> its output names, in the order of the arrays
-    steps: list  # per step of the cycle: unit -> array of its outputs
+    steps: list  # per step: unit -> array of its outputs
     step_deg: float
+    #: unit -> outputs at initialization; None: the end of the cycle (periodic); a unit
+    #: missing from it is not set at initialization (its inputs keep their start values)
+    start: dict | None = None
+
+    def at_start(self) -> dict:
+        return self.steps[-1] if self.start is None else self.start
+
+    def lagged(self, unit, name) -> "Recording":
+        """``unit``'s outputs as a unit before it in the coupling order read them (a
+        fed-back signal): one step late, the outputs at initialization first, nothing at
+        initialization; renamed ``name``.  Needs a recording from the start of a run."""
+        if self.start is None:
+            raise ValueError("a lagged recording needs the outputs at initialization (record_whole)")
+        steps = [self.start, *self.steps[:-1]]
+        return Recording({name: self.keys[unit]}, [{name: s[unit]} for s in steps], self.step_deg, {})
+
+
+def merged(*recordings: Recording) -> Recording:
+    """One recording of the units of several taken at the same step; a shorter one (a
+    periodic cycle) repeats over the longest, whose length it must divide."""
+    n = max(len(r.steps) for r in recordings)
+    if any(n % len(r.steps) for r in recordings):
+        raise ValueError(f"recordings of {[len(r.steps) for r in recordings]} steps do not tile")
+    keys, start = {}, {}
+    for r in recordings:
+        keys.update(r.keys)
+        start.update(r.at_start())
+    steps = [{u: v for r in recordings for u, v in r.steps[k % len(r.steps)].items()}
+             for k in range(n)]
+    return Recording(keys, steps, recordings[0].step_deg, start)
 
 
 @dataclass
@@ -91,7 +123,8 @@ class MasterState:
     residual: float = 0.0  # largest change of a fed-back signal in a step that hit the limit
     unconverged_steps: int = 0
     feedback_scale: object = 0.0  # largest magnitude of each fed-back signal so far
-    recorded: list = field(default_factory=list)  # this cycle of the recorded units
+    recorded: list = field(default_factory=list)  # this cycle (or run) of the recorded units
+    record_start: dict | None = None  # the recorded units' outputs at initialization
     cycle_seconds: list = field(default_factory=list)  # wall time of each cycle [s]
     clock: float | None = None
     last_recorded: list | None = None  # the last complete one
@@ -127,13 +160,15 @@ class Master:
     """The units of a scenario, their coupling and the stepping rules."""
 
     def __init__(self, scenario: Scenario, fmu_dir="fmus", opener=None, driver: Recording | None = None,
-                 record=(), paths=None):
-        """``driver``: a recorded cycle of units that are not stepped; their outputs are
+                 record=(), paths=None, record_whole=False):
+        """``driver``: a recording of units that are not stepped; their outputs are
         replayed to the scenario's units step by step (a subsystem run in the periodic
-        state of the rest).  ``record``: units whose last complete cycle is kept."""
+        state of the rest, or in a recorded run of them).  ``record``: units whose last
+        complete cycle is kept, or with ``record_whole`` every step from initialization."""
         self.sc = scenario
         self.driver = driver
         self.record = tuple(record)
+        self.record_whole = record_whole
         if driver is not None and abs(driver.step_deg - scenario.step_deg) > 1e-12:
             raise ValueError(f"driver recorded at {driver.step_deg:g} deg cannot drive a run at "
                              f"{scenario.step_deg:g} deg")
@@ -198,12 +233,14 @@ class Master:
             self.state.latest.update(zip(self.keys[name], values))
 
     def initialize(self):
-        if self.driver is not None:  # periodic: the end of the recorded cycle is its start
-            self._apply(self.driver.steps[-1])
+        if self.driver is not None:
+            self._apply(self.driver.at_start())
         for u in self.units:  # in coupling order: inputs from the units before
             self._push(u, self.state.latest)
             u.fmu.exitInitializationMode()
             self._read(u)
+        if self.record:
+            self.state.record_start = {name: self.state.arrays[name].copy() for name in self.record}
 
     def _step(self, unit, h):
         unit.fmu.doStep(currentCommunicationPoint=unit.time, communicationStepSize=h)
@@ -215,7 +252,7 @@ class Master:
         st = self.state
         k = st.step % self.steps_per_cycle
         if self.driver is not None:
-            self._apply(self.driver.steps[k])
+            self._apply(self.driver.steps[st.step % len(self.driver.steps)])
         if st.replaying:
             self._apply(st.reference[k])
         else:
@@ -293,7 +330,7 @@ class Master:
         now = time.perf_counter()
         st.cycle_seconds.append(now - (st.clock or now))
         st.clock = now
-        if self.record:
+        if self.record and not self.record_whole:
             st.last_recorded, st.recorded = st.recorded, []
         if not sc.replay or not self.slow:
             st.this_cycle = []
@@ -336,12 +373,15 @@ class Master:
         self.state = data["master"]
 
     def recording(self) -> Recording | None:
-        """The last complete cycle of the ``record`` units."""
+        """The last complete cycle of the ``record`` units, or with ``record_whole`` the
+        run from initialization."""
         st = self.state
+        keys = {n: [o for _, o in self.keys[n]] for n in self.record}
+        if self.record and self.record_whole:
+            return Recording(keys, list(st.recorded), self.sc.step_deg, st.record_start)
         if not self.record or st.last_recorded is None:
             return None
-        return Recording({n: [o for _, o in self.keys[n]] for n in self.record}, st.last_recorded,
-                         self.sc.step_deg)
+        return Recording(keys, st.last_recorded, self.sc.step_deg)
 
     def close(self):
         for u in self.units:
@@ -363,7 +403,7 @@ def _cycle_difference(a, b, keys, index):
 
 
 def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=None, resume=None,
-        trace_cycles=None, opener=None, driver=None, record=(), paths=None):
+        trace_cycles=None, opener=None, driver=None, record=(), paths=None, record_whole=False):
     """Step the scenario's units for ``cycles`` engine cycles.
 
     Parameters
@@ -375,7 +415,7 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
     trace_cycles : int, optional
         Keep crank-angle traces of the last so many cycles (default: all when the run has
         at most 4 cycles, else the last 2).
-    driver, record
+    driver, record, record_whole
         See :class:`Master`; the recording of ``record`` is returned as ``recording``.
     paths : dict, optional
         Unit -> FMU file to use as it is (default: ``fmu_dir``'s, rebuilt if stale).
@@ -389,7 +429,7 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
     """
     cycles = scenario.cycles if cycles is None else cycles
     trace_cycles = (cycles if cycles <= 4 else 2) if trace_cycles is None else trace_cycles
-    master = Master(scenario, fmu_dir, opener, driver, record, paths)
+    master = Master(scenario, fmu_dir, opener, driver, record, paths, record_whole)
     try:
         master.initialize()
         if resume:

@@ -121,7 +121,7 @@ class RingResult:
 
 def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
          oil: oil_props.Oil, x_old: float, x_new: float, dt: float, loads, p_above, p_below,
-         streak_loads, streak_clearance):
+         streak_loads, streak_clearance, tracks=(0, 1)):
     """Advance the liner film over one step in which the piston moves x_old -> x_new.
 
     Parameters
@@ -139,6 +139,10 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
     streak_loads, streak_clearance : array of 3
         Local contact line load [N/m] and ring-liner clearance [m] of each ring where
         the streak runs (the oil control ring gap position), from the conformability.
+    tracks : tuple of int
+        The tracks to advance (indices into TRACKS).  The tracks share nothing (each has
+        its own film, carried oil and releases), so advancing them separately gives what
+        advancing them together does; the others keep their state and get empty results.
 
     Returns
     -------
@@ -155,8 +159,8 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
     moving = np.sign(x_new - x_old)  # + piston going down
     direction = state.direction.copy()
     order = (2, 1, 0) if moving > 0 else (0, 1, 2)
-    results = [[None] * 3 for _ in TRACKS]
-    for t in range(len(TRACKS)):
+    results = [[RingResult([], 0.0, 0.0)] * 3 for _ in TRACKS]
+    for t in tracks:
         for i in order:
             if direction[i] != 0.0 and moving != direction[i]:  # stroke ended: release
                 side = RELEASE[i][0 if direction[i] < 0 else 1]

@@ -36,12 +36,12 @@ def _materialize(blobs: dict) -> dict:
     return _FILES[digest]
 
 
-def task(sc, settings, arr, driver, blobs) -> dict:
+def task(sc, settings, arr, base, blobs) -> dict:
     """One arrangement, where it runs (a worker or this process); a unit's error is
     raised with what the unit logged."""
     pool.take_log()
     try:
-        return stages.arrangement(sc, settings, arr, driver, _materialize(blobs), opener=pool.opener,
+        return stages.arrangement(sc, settings, arr, base, _materialize(blobs), opener=pool.opener,
                                  log=pool.take_log)
     except Exception as err:
         raise RuntimeError(f"arrangement {arr.key}: {err}; " + " | ".join(pool.take_log())) from None
@@ -65,7 +65,7 @@ def run(sc, arrangements, folder, settings: stages.Settings, fmu_dir="fmus", wor
     meta = {"scenario": sc.path.name, "settings": asdict(settings)}
     store = Store(folder, meta)
     base = store.baseline()
-    if base is None:
+    if base is None or "base_track" not in base:  # none yet, or from before the base track
         base = stages.baseline(sc, settings, paths)
         store.save_baseline(base)
     done = store.results()
@@ -89,7 +89,7 @@ def run(sc, arrangements, folder, settings: stages.Settings, fmu_dir="fmus", wor
         for arr in todo:
             for attempt in range(retries + 1):
                 try:
-                    row = task(sc, settings, arr, base["recording"], blobs)
+                    row = task(sc, settings, arr, base, blobs)
                     break
                 except Exception as err:  # retried, then recorded; the sweep goes on
                     row, error = None, str(err)
@@ -112,8 +112,8 @@ def _distributed(sc, settings, todo, base, blobs, workers, scheduler, retries, f
         client = Client(cluster)
     try:
         blobs_f = client.scatter(blobs, broadcast=True)
-        driver_f = client.scatter(base["recording"], broadcast=True)
-        futures = {client.submit(task, sc, settings, arr, driver_f, blobs_f, retries=retries,
+        base_f = client.scatter(base, broadcast=True)
+        futures = {client.submit(task, sc, settings, arr, base_f, blobs_f, retries=retries,
                                  pure=False, key=f"arrangement-{arr.key}"): arr for arr in todo}
         for fut in as_completed(futures):
             arr = futures[fut]

@@ -5,10 +5,17 @@ A. *Baseline* (once): the gas and ring system with the scenario's gaps, until th
    recorded.  None of those depends on where the gaps sit (the gas network is lumped
    around the bore, the rings' axial motion is one-dimensional), nor does the liner
    vaporization for a given top ring gap (its vortex sector turns with the ring).
-B. *Scraping* (every arrangement): ring dynamics and ring-liner lubrication with the
-   arrangement's gaps, driven by the recorded cycle: the conformability at the oil
-   control ring gap sets the streak's scraping; top ring up-scraping (LOC) and the oil it
-   puts onto the second land.
+   Then the *base track* (once): ring dynamics and ring-liner lubrication on the base
+   track only, driven by that cycle, for as many cycles as stage B.  The base track and
+   the rings' friction, which comes from it, do not depend on the gaps either: only the
+   conformability at the oil control ring gap does, and it acts on the streak.  Its
+   friction is recorded step by step for stage B.
+B. *Scraping* (every arrangement): ring dynamics with the arrangement's gaps and the
+   recorded friction, and ring-liner lubrication on the streak only: the conformability at
+   the oil control ring gap sets the streak's scraping.  Added to the base track's, this
+   is exactly what both tracks give together (the tracks share nothing, and the rings
+   move as they did there): top ring up-scraping (LOC) and the oil put onto the second
+   land.
 C. *Oil transport* (only where that supply exceeds a threshold, seed 000: 1 g/h): the
    second land driven by the recorded gas flows and this arrangement's supply and ring
    lift, until it settles: LOC by reverse gas flow up the top ring gap.
@@ -23,6 +30,9 @@ from dataclasses import dataclass, replace
 from ..master import cosim
 
 DRIVERS = ("CrankKinematics", "EngineCycle", "GasNetwork")
+LUBRICATION = "RingLinerLubrication"
+#: the base track's run, replayed to RingDynamics in stage B in place of the lubrication
+BASE_TRACK = "BaseTrack"
 BASELINE = (*DRIVERS, "RingDynamics", "RingLinerLubrication", "LinerVaporization")
 SCRAPING = ("RingDynamics", "RingLinerLubrication")
 TRANSPORT = ("OilTransport",)
@@ -49,15 +59,31 @@ class Settings:
 
 
 def baseline(sc, settings: Settings, paths, opener=None) -> dict:
-    """Stage A: the recorded driver cycle and what does not depend on the arrangement."""
+    """Stage A: the recorded driver cycle, the base track, and what does not depend on
+    the arrangement."""
     sub = sc.subsystem(BASELINE, step_deg=settings.step_deg)
     res = cosim.run(sub, cycles=settings.baseline_cycles, progress=False, trace_cycles=0,
                     opener=opener, record=DRIVERS, paths=paths)
     last = res["cycles"][-1]
     return {"recording": res["recording"],
+            "base_track": base_track(sc, settings, res["recording"], paths, opener),
             "vaporization": last["LinerVaporization.mdot_vap"],
             "imep": last["EngineCycle.imep@end"],
             "blowby": last["GasNetwork.blowby"]}
+
+
+def base_track(sc, settings: Settings, driver: cosim.Recording, paths, opener=None) -> dict:
+    """Ring dynamics and the base track over stage B's cycles: the lubrication's outputs
+    from initialization (``run``, for stage B's ring dynamics), its last cycle's means
+    (``cycle``) and steps (``last``)."""
+    sub = _with(sc.subsystem(SCRAPING, step_deg=settings.step_deg), LUBRICATION, {"tracks": "base"})
+    res = cosim.run(sub, cycles=settings.scraping_cycles, progress=False, trace_cycles=0,
+                    opener=opener, driver=driver, record=(LUBRICATION,), record_whole=True,
+                    paths=paths)
+    run = res["recording"]
+    n = int(round(720.0 / settings.step_deg))
+    return {"run": run, "cycle": res["cycles"][-1],
+            "last": cosim.Recording(run.keys, run.steps[-n:], run.step_deg)}
 
 
 def _with(sub, unit, values):
@@ -67,37 +93,54 @@ def _with(sub, unit, values):
     return replace(sub, start_values=starts)
 
 
-def _merged(a: cosim.Recording, b: cosim.Recording) -> cosim.Recording:
-    return cosim.Recording({**a.keys, **b.keys}, [{**x, **y} for x, y in zip(a.steps, b.steps)],
-                           a.step_deg)
+def _streak(sc, settings: Settings, gaps: dict):
+    """Stage B's subsystem: the lubrication on the streak; the ring dynamics' friction
+    from the base track's run (what the lubrication fed back there, one step late)."""
+    sub = _with(_with(sc.subsystem(SCRAPING, step_deg=settings.step_deg), "RingDynamics", gaps),
+                LUBRICATION, {"tracks": "streak"})
+    links = [(BASE_TRACK if (s, d) == (LUBRICATION, "RingDynamics") else s, so, d, di)
+             for s, so, d, di in sub.connections]
+    return replace(sub, connections=links)
 
 
-def arrangement(sc, settings: Settings, arr, driver: cosim.Recording, paths, opener=None,
-                log=list) -> dict:
-    """Stages B and C for one arrangement: LOC by mechanism [kg/s] and what led to it.
+def _added(a: cosim.Recording, b: cosim.Recording, unit) -> cosim.Recording:
+    """``unit``'s outputs of two recordings added step by step (base track + streak)."""
+    steps = [{unit: x[unit] + y[unit]} for x, y in zip(a.steps, b.steps)]
+    return cosim.Recording({unit: a.keys[unit]}, steps, a.step_deg)
+
+
+def arrangement(sc, settings: Settings, arr, base: dict, paths, opener=None, log=list) -> dict:
+    """Stages B and C for one arrangement (``base``: stage A's): LOC by mechanism [kg/s]
+    and what led to it.
 
     A failed stage C keeps stage B's results: reverse flow is then NaN (unknown) and
     ``transport_error`` holds the error with what the units logged (``log()``)."""
     t0 = time.perf_counter()
+    drivers, track = base["recording"], base["base_track"]
     gaps = {f"phi_gap{i}": phi for i, phi in enumerate((arr.phi1, arr.phi2, arr.phi3), start=1)}
-    sub = _with(sc.subsystem(SCRAPING, step_deg=settings.step_deg), "RingDynamics", gaps)
-    res = cosim.run(sub, cycles=settings.scraping_cycles, progress=False, trace_cycles=0,
-                    opener=opener, driver=driver, record=SCRAPING, paths=paths)
-    last = res["cycles"][-1]
+    res = cosim.run(_streak(sc, settings, gaps), cycles=settings.scraping_cycles, progress=False,
+                    trace_cycles=0, opener=opener, paths=paths, record=SCRAPING,
+                    driver=cosim.merged(drivers, track["run"].lagged(LUBRICATION, BASE_TRACK)))
+    streak, on_base = res["cycles"][-1], track["cycle"]
+    both = lambda name: on_base[f"{LUBRICATION}.{name}"] + streak[f"{LUBRICATION}.{name}"]
     out = {"key": arr.key, "phi1": arr.phi1, "phi2": arr.phi2, "phi3": arr.phi3,
-           "up_scraping": last["RingLinerLubrication.mdot_up_scrape1"],
-           "down_scraping": last["RingLinerLubrication.mdot_down_scrape1"],
-           "to_land2": last["RingLinerLubrication.mdot_to_land2"],
-           **{f"P_fric{i}": last[f"RingLinerLubrication.P_fric{i}"] for i in (1, 2, 3)},
+           "up_scraping": both("mdot_up_scrape1"), "down_scraping": both("mdot_down_scrape1"),
+           "to_land2": both("mdot_to_land2"),
+           **{f"P_fric{i}": both(f"P_fric{i}") for i in (1, 2, 3)},
            "reverse_flow": 0.0, "transport": False}
     if out["to_land2"] > settings.threshold:
         sub = _with(sc.subsystem(TRANSPORT, step_deg=settings.step_deg,
                                  slow_step_deg=settings.transport_step_deg), "OilTransport",
                     {"phi_gap1": arr.phi1, "phi_gap2": arr.phi2, "phi_supply": arr.phi3})
+        rings = res["recording"]
+        ring_dynamics = cosim.Recording({"RingDynamics": rings.keys["RingDynamics"]},
+                                        [{"RingDynamics": s["RingDynamics"]} for s in rings.steps],
+                                        rings.step_deg)
+        driver = cosim.merged(drivers, ring_dynamics, _added(track["last"], rings, LUBRICATION))
         log()
         try:
             res = cosim.run(sub, cycles=settings.transport_cycles, progress=False, trace_cycles=0,
-                            opener=opener, driver=_merged(driver, res["recording"]), paths=paths)
+                            opener=opener, driver=driver, paths=paths)
         except Exception as err:
             out.update(reverse_flow=math.nan, transport_error=" | ".join([str(err), *log()]))
         else:

@@ -24,6 +24,9 @@ from .crank_kinematics import BORE
 from .oil_params import OIL, make_oil, oil_problems
 
 N_LINER_OUT = 8
+#: values of the ``tracks`` parameter -> the liner tracks advanced (liner_oil.TRACKS)
+TRACK_CHOICES = ("both", "base", "streak")
+_TRACKS = {"both": (0, 1), "base": (0,), "streak": (1,)}
 # per ring: face centre below the top-ring upper flank, face width, surface radius, offset
 _FACES = ((1.35e-3, 2.3e-3, 0.18, 0.3e-3), (9.9e-3, 1.8e-3, 0.18, 0.4e-3))
 
@@ -70,6 +73,11 @@ def _params():
         parameter("streak_width", 0.5e-3, "m", "Width of the streak (about the oil ring gap)",
                   display_unit="mm", min=1e-5, max=0.05),
         parameter("n_nodes", 600, None, "Liner nodes over the ring travel", min=20, max=20000),
+        parameter("tracks", "both", None, "Liner tracks simulated: both, or only the base track "
+                  "or only the streak.  They share nothing, so the outputs of a base-only and a "
+                  "streak-only run add up to those of both (a gap sweep simulates the base track "
+                  "once); the film, load and friction outputs of a track not simulated are 0",
+                  choices=TRACK_CHOICES),
     ]
     return tuple(out)
 
@@ -165,6 +173,10 @@ class RingLinerLubrication(RingSlave):
                                      track_widths=(circ - self.streak_width, self.streak_width),
                                      h_flood=self.h_flood, h_streak=self.h_streak)
         self.film = liner_oil.initial_state(self.liner, self.h_initial)
+        self._tracks = _TRACKS[self.tracks]
+        # an output counts the tracks simulated: the others' widths are 0 in its sums
+        self._widths = np.array([w if t in self._tracks else 0.0
+                                 for t, w in enumerate(self.liner.track_widths)])
         self._x = self.x_p
         self._results = None
         self._rates = np.zeros(4)
@@ -178,10 +190,11 @@ class RingLinerLubrication(RingSlave):
         try:
             film, results = liner_oil.step(self.liner, self.rings, self.film, self.surfaces, self.oil,
                                            self._x, self.x_p, h, loads, trio("p_above"),
-                                           trio("p_below"), streak_loads, streak_clear)
+                                           trio("p_below"), streak_loads, streak_clear,
+                                           self._tracks)
         except ValueError as err:
             raise FmiError(f"ring-liner contact failed at x_p = {self.x_p:g} m: {err}") from err
-        widths = np.array(self.liner.track_widths)
+        widths = self._widths
         to_land2 = float((film.released["land2"] - self.film.released["land2"]) @ widths)
         self._to_land2 = self.oil.rho0 * to_land2 / h
         self.film, self._results, self._x = film, results, self.x_p
@@ -192,7 +205,7 @@ class RingLinerLubrication(RingSlave):
                                       acc[1] if moving_up else 0.0, 0.0 if moving_up else acc[1]])
 
     def compute_outputs(self):
-        rho, widths = self.oil.rho0, np.array(self.liner.track_widths)
+        rho, widths = self.oil.rho0, self._widths
         circ = math.pi * self.bore
         for i in (1, 2, 3):
             c = self._results[0][i - 1].contacts[0] if self._results and self._results[0][i - 1].contacts else None
@@ -214,4 +227,4 @@ class RingLinerLubrication(RingSlave):
         dz = self.liner.dz
         for k in range(1, N_LINER_OUT + 1):
             node = min(int((k - 0.5) * self.stroke / N_LINER_OUT / dz), self.liner.n_nodes - 1)
-            setattr(self, f"h_liner{k}", float(self.film.h[0, node]))
+            setattr(self, f"h_liner{k}", float(self.film.h[0, node]) if 0 in self._tracks else 0.0)
