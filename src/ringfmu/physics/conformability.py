@@ -169,7 +169,9 @@ class RingModel:
         return g
 
     def solve(self, orders=(), gas_load=0.0):
-        """Closed ring in the distorted bore under an extra uniform outward line load.
+        """Closed ring in the distorted bore under an extra uniform outward line load
+        (remembered per ring, distortion and load: a gap sweep asks for the same ones
+        again, one arrangement after another).
 
         Parameters
         ----------
@@ -183,8 +185,11 @@ class RingModel:
         clearance : ndarray
             Ring-liner clearance at the nodes [m] (>= 0).
         contact : ndarray
-            Contact line load at the nodes [N/m] (>= 0).
+            Contact line load at the nodes [N/m] (>= 0).  Both read-only.
         """
+        return _solved(self.ring, tuple(tuple(o) for o in orders), float(gas_load))
+
+    def _solve(self, orders, gas_load):
         g = self.bore_offset(orders)
         f = self.K @ self.u_free + gas_load * self.f_unit
         iu = self.u_dofs
@@ -198,9 +203,17 @@ class RingModel:
                        lsmr_tol=None).x
         lam = -(self.K_reg @ u - f)[iu]  # reaction of the liner, >= 0 where closed
         closed = u[iu] >= g - 1e-9 * self.ring.width
-        return np.maximum(g - u[iu], 0.0), np.where(closed, np.maximum(lam, 0.0), 0.0) / self.share
+        out = np.maximum(g - u[iu], 0.0), np.where(closed, np.maximum(lam, 0.0), 0.0) / self.share
+        for a in out:
+            a.setflags(write=False)
+        return out
 
     def at(self, values, phi) -> float:
         """Linear interpolation of nodal values at the bore angle phi [rad]."""
         s = (phi - self.ring.gap_angle) % (2.0 * math.pi)
         return float(np.interp(s, self.s, values))
+
+
+@lru_cache(maxsize=8192)
+def _solved(ring: BeamRing, orders: tuple, gas_load: float):
+    return RingModel(ring)._solve(orders, gas_load)

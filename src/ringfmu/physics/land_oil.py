@@ -28,7 +28,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import land_kernel
 from .land_gas import CrossSection, circumferential_flow, resistance
+from .land_kernel import shear_factor  # seed 000 Eq. 15, compiled  # noqa: F401
 
 BETA_MAX = 0.9  # film over 90 % of the gas channel: the land is flooded, outside Eq. 15
 MAX_SUBSTEPS = 20000
@@ -157,12 +159,6 @@ def balance(land: Land, state: FilmState) -> float:
             - state.supplied - state.initial)
 
 
-def shear_factor(h, H, mu_ratio):
-    """Oil flow per gas flow, seed 000 Eq. 15: (mu_g/mu_o) beta^2 (3 + beta) / (1 - beta)^3."""
-    b = h / H
-    return mu_ratio * b * b * (3.0 + b) / (1.0 - b) ** 3
-
-
 @dataclass(frozen=True)
 class Drive:
     """What moves the oil during one step.
@@ -185,19 +181,29 @@ class Drive:
 
 
 def step(land: Land, state: FilmState, drive: Drive, dt: float) -> FilmState:
-    """Advance the film by dt with explicit donor-cell sub-steps (CFL 0.45)."""
+    """Advance the film by dt with explicit donor-cell sub-steps (CFL 0.45).
+
+    Each sub-step (compiled: :func:`.land_kernel.advance`): the supply enters the top
+    row at its column; every face flux takes the film of its upstream cell, gas shear
+    ``shear_factor(h, H) q_gas`` on the x faces (H at the row centre) and the y faces (H at
+    the face), inertia ``-a_p h^3 / (3 nu)`` on the y faces; at the upper flank only the
+    upper gap's reverse gas flow takes oil out; at the lower flank the gas into the groove
+    or the gap, and inertia at the gap and over the open share of the groove flank.  Each
+    cell's outflow is capped at its content, and h is updated from the flux divergence."""
     H_c, H_f = land.rows()
     h = state.h.copy()
     _check_not_flooded(h, H_c)
     n_sub = _substeps(land, h, drive, H_c, dt)
-    dts = dt / n_sub
-    acc = np.zeros(4)  # supplied, loc, gap, groove
-    for _ in range(n_sub):
-        h, flows = _substep(land, h, drive, H_c, H_f, dts)
+    status, *_, supplied, loc, gap, groove = land_kernel.advance(
+        h, np.ascontiguousarray(drive.gas.qx, dtype=float),
+        np.ascontiguousarray(drive.gas.qy, dtype=float), H_c, H_f, drive.mu_ratio, drive.nu_oil,
+        float(drive.a_p), drive.supply, drive.i_supply, drive.i_in, drive.i_out,
+        float(drive.groove_open), land.dx, land.dy, dt / n_sub, n_sub, BETA_MAX)
+    if status == land_kernel.FLOODED:
         _check_not_flooded(h, H_c)
-        acc += flows
     if not np.all(np.isfinite(h)):
         raise ValueError("oil film became non-finite")
+    acc = np.array([supplied, loc, gap, groove])
     return FilmState(h=h, supplied=state.supplied + acc[0], loc=state.loc + acc[1],
                      released_gap=state.released_gap + acc[2],
                      released_groove=state.released_groove + acc[3], initial=state.initial,
@@ -226,48 +232,3 @@ def _substeps(land, h, drive, H_c, dt):
         raise ValueError(f"oil transport needs {n} sub-steps in dt = {dt:g} s (CFL); "
                          f"valid: at most {MAX_SUBSTEPS}")
     return n
-
-
-def _substep(land, h, d: Drive, H_c, H_f, dt):
-    nx, ny, dx, dy = land.nx, land.ny, land.dx, land.dy
-    area = dx * dy
-    h = h.copy()
-    h[0, d.i_supply] += d.supply * dt / area
-    # x faces: face i between cells i-1 and i
-    qx = d.gas.qx
-    donor_x = np.where(qx > 0, np.roll(h, 1, axis=1), h)
-    Fx = shear_factor(donor_x, H_c[:, None], d.mu_ratio) * qx * dy  # [m^3/s]
-    # y faces, interior 1..ny-1 (face j between rows j-1 and j)
-    qy = d.gas.qy
-    Hf = H_f[:, None]
-    up, down = h[:-1], h[1:]
-    Fg = np.zeros((ny + 1, nx))
-    Fg[1:-1] = shear_factor(np.where(qy[1:-1] > 0, up, down), Hf[1:-1], d.mu_ratio) * qy[1:-1] * dx
-    inertia = -d.a_p / (3.0 * d.nu_oil)  # q = inertia * h^3, + downward
-    Fi = np.zeros((ny + 1, nx))
-    Fi[1:-1] = inertia * np.where(inertia > 0, up, down) ** 3 * dx
-    # upper flank: only reverse gas flow through the gap carries oil out
-    if qy[0, d.i_in] < 0:
-        Fg[0, d.i_in] = shear_factor(h[0, d.i_in], H_f[0], d.mu_ratio) * qy[0, d.i_in] * dx
-    # lower flank: gas into the groove / the gap, inertia at the gap and the open flank
-    hb = h[-1]
-    Fg[-1] = np.where(qy[-1] > 0, shear_factor(hb, H_f[-1], d.mu_ratio) * qy[-1] * dx, 0.0)
-    if inertia > 0:
-        share = np.full(nx, d.groove_open)
-        share[d.i_out] = 1.0
-        Fi[-1] = share * inertia * hb ** 3 * dx
-    Fy = Fg + Fi
-    # cap each cell's outflow at its content (keeps h >= 0, conserves mass exactly)
-    out = (np.maximum(-Fx, 0.0) + np.maximum(np.roll(Fx, -1, axis=1), 0.0)
-           + np.maximum(-Fy[:-1], 0.0) + np.maximum(Fy[1:], 0.0))
-    scale = np.where(out * dt > h * area, h * area / np.maximum(out * dt, 1e-300), 1.0)
-    Fx = Fx * np.where(Fx > 0, np.roll(scale, 1, axis=1), scale)
-    Fy_s = Fy.copy()
-    Fy_s[1:-1] = Fy[1:-1] * np.where(Fy[1:-1] > 0, scale[:-1], scale[1:])
-    Fy_s[0] = Fy[0] * scale[0]  # only outflow (upward) exists there
-    Fy_s[-1] = Fy[-1] * scale[-1]
-    div = (np.roll(Fx, -1, axis=1) - Fx) + (Fy_s[1:] - Fy_s[:-1])
-    h = np.maximum(h - dt * div / area, 0.0)  # round-off below zero only
-    gap_out = Fy_s[-1, d.i_out] * dt
-    groove_out = (Fy_s[-1].sum() * dt) - gap_out
-    return h, np.array([d.supply * dt, -Fy_s[0].sum() * dt, gap_out, groove_out])

@@ -180,5 +180,6 @@ class OilTransport(RingSlave):
         edges = np.linspace(0, self.land.nx, N_SECTORS + 1).round().astype(int)
         half = self.land.ny // 2
         for name, rows in (("upper", f.h[:half]), ("lower", f.h[half:])):
+            means = np.add.reduceat(rows.sum(axis=0), edges[:-1]) / (np.diff(edges) * len(rows))
             for k in range(N_SECTORS):
-                setattr(self, f"h_{name}{k + 1}", float(rows[:, edges[k]:edges[k + 1]].mean()))
+                setattr(self, f"h_{name}{k + 1}", float(means[k]))
