@@ -78,9 +78,11 @@ def _sweep(args):
     sc = scenario.load(args.scenario)
     phi1 = sc.start_values.get("RingDynamics", {}).get("phi_gap1", 0.0)
     arrs = arrangements.grid(phi1, args.grid, near=() if args.no_refine else (2.0, 4.0))
-    settings = stages.Settings(step_deg=args.step or sc.step_deg, scraping_cycles=args.cycles,
+    step = args.step or sc.step_deg
+    settings = stages.Settings(step_deg=step, scraping_cycles=args.cycles,
                                threshold=args.threshold / stages.G_PER_H,
-                               transport_cycles=args.transport_cycles)
+                               transport_cycles=args.transport_cycles,
+                               transport_step_deg=max(stages.Settings.transport_step_deg, step))
     out = Path(args.out or Path("results") / f"{sc.path.stem}_sweep")
     print(f"{sc.name}: {len(arrs)} gap arrangements ({args.grid:g} deg grid"
           f"{'' if args.no_refine else ', 2 and 4 deg from the alignments'}) into {out}")

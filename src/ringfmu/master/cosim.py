@@ -84,6 +84,24 @@ class Recording:
         return Recording({name: self.keys[unit]}, [{name: s[unit]} for s in steps], self.step_deg, {})
 
 
+def averaged(rec: Recording, every: int) -> Recording:
+    """The recording at a step ``every`` times longer, each step the mean of the ones it
+    spans, summed in order as the master sums a slow unit's inputs (so a slow unit driven
+    by it at its own step gets the same inputs; the start is kept)."""
+    if len(rec.steps) % every:
+        raise ValueError(f"{len(rec.steps)} steps do not make whole steps of {every}")
+    steps = []
+    for k in range(0, len(rec.steps), every):
+        mean = {}
+        for unit in rec.keys:
+            total = 0.0
+            for s in rec.steps[k:k + every]:
+                total = total + s[unit]
+            mean[unit] = total / every
+        steps.append(mean)
+    return Recording(rec.keys, steps, rec.step_deg * every, rec.at_start())
+
+
 def merged(*recordings: Recording) -> Recording:
     """One recording of the units of several taken at the same step; a shorter one (a
     periodic cycle) repeats over the longest, whose length it must divide."""
@@ -263,11 +281,12 @@ class Master:
             st.slow_sum[key] = st.slow_sum.get(key, 0.0) + st.latest[key]
         st.slow_n += 1
         if st.slow_n == self.slow_every:
-            means = {key: v / st.slow_n for key, v in st.slow_sum.items()}
-            means.update({key: v for key, v in st.latest.items() if key not in means})
-            for u in self.slow:
-                self._push(u, means)
-                self._step(u, self.h * self.slow_every)
+            if self.slow:
+                means = {key: v / st.slow_n for key, v in st.slow_sum.items()}
+                means.update({key: v for key, v in st.latest.items() if key not in means})
+                for u in self.slow:
+                    self._push(u, means)
+                    self._step(u, self.h * self.slow_every)
             st.slow_sum, st.slow_n = {}, 0
         for name, values in st.arrays.items():
             total = st.cycle_sum.get(name)

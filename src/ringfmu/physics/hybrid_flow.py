@@ -11,9 +11,9 @@ window's edges, so the two models meet there.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
-from scipy.interpolate import RegularGridInterpolator
 
 from . import oil as oil_props
 from .gas import R_AIR
@@ -47,7 +47,7 @@ def hybrid_field(land: Land, weights, predictor, i_in, i_out, Q_in, Q_out, Q_top
     field = far_field(land, weights, i_in, i_out, Q_in, Q_out, Q_top, Q_bottom)
     if predictor is None:
         return field, False
-    L, dx, dy = land.section.height, land.dx, land.dy
+    L, dx = land.section.height, land.dx
     Wh = HALF_WIDTH * L
     rel_out = ((i_out - i_in + land.nx // 2) % land.nx - land.nx // 2) * dx
     params = window_params(land, field, i_in, Q_in, gap_width, p_in, p_out)
@@ -55,22 +55,43 @@ def hybrid_field(land: Land, weights, predictor, i_in, i_out, Q_in, Q_out, Q_top
         return field, False
     qx_n, qy_n = predictor.predict(params)
     scale = Q_in / L
+    (idx, at_x), (cells, at_y) = _window(land, i_in)
+    field.qx[:, idx] = _bilinear(qx_n * scale, *at_x)  # qx at the x faces (rows' centres)
+    field.qy[1:-1, cells] = _bilinear(qy_n * scale, *at_y)  # qy at the interior y faces
+    return field, True
+
+
+@lru_cache(maxsize=64)
+def _window(land: Land, i_in: int):
+    """Where the window around column i_in meets the land grid: the x-face columns and
+    the cells strictly inside it, each with the bilinear weights from the predictor's
+    cell-centre grid (linear extrapolation at its edges), which depend on the grid only."""
+    L, dx, dy = land.section.height, land.dx, land.dy
+    Wh = HALF_WIDTH * L
     xw = -Wh + (np.arange(NX) + 0.5) * 2.0 * Wh / NX
     yw = (np.arange(NY) + 0.5) * L / NY
     x_centre = (i_in + 0.5) * dx
     half = int(Wh / dx) - 1
     cols = np.arange(i_in - half + 1, i_in + half + 1)  # x faces strictly inside
-    idx = cols % land.nx
-    # qx at the x faces (rows' centres)
-    fx = RegularGridInterpolator((yw, xw), qx_n * scale, bounds_error=False, fill_value=None)
-    X, Y = np.meshgrid(cols * dx - x_centre, (np.arange(land.ny) + 0.5) * dy)
-    field.qx[:, idx] = fx(np.stack([Y, X], axis=-1))
-    # qy at the interior y faces (cells' centres)
     cells = np.arange(i_in - half + 1, i_in + half)
-    fy = RegularGridInterpolator((yw, xw), qy_n * scale, bounds_error=False, fill_value=None)
+    X, Y = np.meshgrid(cols * dx - x_centre, (np.arange(land.ny) + 0.5) * dy)
+    at_x = _weights(yw, xw, Y, X)
     X, Y = np.meshgrid((cells + 0.5) * dx - x_centre, np.arange(1, land.ny) * dy)
-    field.qy[1:-1, cells % land.nx] = fy(np.stack([Y, X], axis=-1))
-    return field, True
+    at_y = _weights(yw, xw, Y, X)
+    return (cols % land.nx, at_x), (cells % land.nx, at_y)
+
+
+def _weights(yw, xw, Y, X):
+    """Lower corner indices and fractions of the points (Y, X) on the grid (yw, xw), as
+    scipy's RegularGridInterpolator finds them (fractions outside [0, 1] extrapolate)."""
+    iy = np.clip(np.searchsorted(yw, Y) - 1, 0, len(yw) - 2)
+    ix = np.clip(np.searchsorted(xw, X) - 1, 0, len(xw) - 2)
+    return iy, ix, (Y - yw[iy]) / (yw[iy + 1] - yw[iy]), (X - xw[ix]) / (xw[ix + 1] - xw[ix])
+
+
+def _bilinear(v, iy, ix, ty, tx):
+    return ((1.0 - ty) * ((1.0 - tx) * v[iy, ix] + tx * v[iy, ix + 1])
+            + ty * ((1.0 - tx) * v[iy + 1, ix] + tx * v[iy + 1, ix + 1]))
 
 
 @dataclass(frozen=True)

@@ -103,11 +103,14 @@ def initial_state(liner: Liner, h0: float) -> LinerState:
 
 
 def _sweep(liner: Liner, h: np.ndarray, z0: float, z1: float):
-    """Node fractions swept between z0 and z1 and the oil volume there [m^2]."""
+    """The nodes touched between z0 and z1 (a slice), the fraction of each swept and the
+    oil volume there [m^2]."""
     lo, hi = min(z0, z1), max(z0, z1)
-    edges = np.arange(liner.n_nodes + 1) * liner.dz
-    frac = np.clip((np.minimum(edges[1:], hi) - np.maximum(edges[:-1], lo)) / liner.dz, 0.0, 1.0)
-    return frac, float(np.sum(frac * h) * liner.dz)
+    dz = liner.dz
+    first, last = max(int(lo // dz), 0), min(int(hi // dz) + 1, liner.n_nodes)
+    k = np.arange(first, last)
+    frac = np.clip((np.minimum((k + 1) * dz, hi) - np.maximum(k * dz, lo)) / dz, 0.0, 1.0)
+    return slice(first, last), frac, float(np.sum(frac * h[first:last]) * dz)
 
 
 @dataclass
@@ -171,7 +174,7 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
             if L == 0.0:
                 results[t][i] = RingResult([], 0.0, 0.0)
                 continue
-            frac, met = _sweep(liner, h[t], z0, z1)
+            nodes, frac, met = _sweep(liner, h[t], z0, z1)
             available = met + carried[t, i]
             if i == 2 and moving < 0:  # the crankcase floods the oil ring's inlet
                 extra = max(liner.h_flood * L - available, 0.0)
@@ -200,7 +203,7 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
             # the carried oil and every release stay >= 0
             left = min(h_left * L, available)
             h_left = left / L
-            h[t] += frac * (h_left - h[t])
+            h[t, nodes] += frac * (h_left - h[t, nodes])
             new_carried = available - left
             if i == 2:  # the oil ring returns what it scrapes to the crankcase at once
                 released["crankcase"][t] += new_carried

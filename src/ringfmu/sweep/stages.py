@@ -56,6 +56,15 @@ class Settings:
                 raise ValueError(f"{name} = {getattr(self, name)} must be >= 1")
         if not self.step_deg > 0.0 or (720.0 / self.step_deg) % 1 > 1e-9:
             raise ValueError(f"step_deg = {self.step_deg:g} must divide 720 deg into whole steps")
+        ratio = self.transport_step_deg / self.step_deg
+        if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1 or (720.0 / self.transport_step_deg) % 1 > 1e-9:
+            raise ValueError(f"transport_step_deg = {self.transport_step_deg:g} must be a whole multiple "
+                             f"of step_deg = {self.step_deg:g} that divides 720 deg")
+
+    @property
+    def transport_every(self) -> int:
+        """Steps of stage B in one step of stage C."""
+        return int(round(self.transport_step_deg / self.step_deg))
 
 
 def baseline(sc, settings: Settings, paths, opener=None) -> dict:
@@ -129,14 +138,17 @@ def arrangement(sc, settings: Settings, arr, base: dict, paths, opener=None, log
            **{f"P_fric{i}": both(f"P_fric{i}") for i in (1, 2, 3)},
            "reverse_flow": 0.0, "transport": False}
     if out["to_land2"] > settings.threshold:
-        sub = _with(sc.subsystem(TRANSPORT, step_deg=settings.step_deg,
-                                 slow_step_deg=settings.transport_step_deg), "OilTransport",
+        # the land alone at its own step, driven by the recorded cycle's means over each
+        # of its steps: what it gets as a slow unit beside the others
+        sub = _with(sc.subsystem(TRANSPORT, step_deg=settings.transport_step_deg), "OilTransport",
                     {"phi_gap1": arr.phi1, "phi_gap2": arr.phi2, "phi_supply": arr.phi3})
         rings = res["recording"]
         ring_dynamics = cosim.Recording({"RingDynamics": rings.keys["RingDynamics"]},
                                         [{"RingDynamics": s["RingDynamics"]} for s in rings.steps],
                                         rings.step_deg)
-        driver = cosim.merged(drivers, ring_dynamics, _added(track["last"], rings, LUBRICATION))
+        driver = cosim.averaged(cosim.merged(drivers, ring_dynamics,
+                                             _added(track["last"], rings, LUBRICATION)),
+                                settings.transport_every)
         log()
         try:
             res = cosim.run(sub, cycles=settings.transport_cycles, progress=False, trace_cycles=0,

@@ -247,7 +247,19 @@ class RingDynamics(RingSlave):
             gas = radial - sec.tension_load
             loads_map, table = self.maps[i - 1]
             values["collapsed"] = bool(gas < loads_map[0])
-            row = [float(np.interp(gas, loads_map, table[:, j])) for j in range(4)]
+            row = _interp_row(gas, loads_map, table)
             values.update(clearance_ocr=row[0], q_ocr=row[1], clearance_probe=row[2], q_probe=row[3])
             for name, v in values.items():
                 setattr(self, f"{name}{i}", v)
+
+
+def _interp_row(x, xp, table):
+    """np.interp(x, xp, table[:, j]) for every column j at once (its formula, so the
+    same numbers): the conformability maps are read four at a time, every step."""
+    if x <= xp[0]:
+        return [float(v) for v in table[0]]
+    if x >= xp[-1]:
+        return [float(v) for v in table[-1]]
+    j = int(np.searchsorted(xp, x, side="right")) - 1
+    slope = (table[j + 1] - table[j]) / (xp[j + 1] - xp[j])
+    return [float(v) for v in slope * (x - xp[j]) + table[j]]
