@@ -237,9 +237,12 @@ class Master:
         self.state.arrays[unit.name] = np.asarray(values, dtype=float)
         self.state.latest.update(zip(self.keys[unit.name], values))
 
-    def _push(self, unit, values):
+    def _push(self, unit, values, fallback=None):
         # one setReal per unit; a unit later in the order has no value yet at
         # initialization: the input keeps its start value until then
+        if fallback is not None:  # values first, else the fallback's
+            values = {key: values[key] if key in values else fallback[key]
+                      for key, _ in self.inputs[unit.name] if key in values or key in fallback}
         pairs = [(vr, values[key]) for key, vr in self.inputs[unit.name] if key in values]
         if pairs:
             unit.fmu.setReal([vr for vr, _ in pairs], [v for _, v in pairs])
@@ -283,9 +286,8 @@ class Master:
         if st.slow_n == self.slow_every:
             if self.slow:
                 means = {key: v / st.slow_n for key, v in st.slow_sum.items()}
-                means.update({key: v for key, v in st.latest.items() if key not in means})
                 for u in self.slow:
-                    self._push(u, means)
+                    self._push(u, means, st.latest)
                     self._step(u, self.h * self.slow_every)
             st.slow_sum, st.slow_n = {}, 0
         for name, values in st.arrays.items():

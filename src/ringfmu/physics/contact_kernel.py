@@ -20,6 +20,9 @@ U_SQUEEZE = 1.0
 # parameter vector of one contact
 (_W, _CURV, _OFF, _TAPER, _LOAD, _U, _MU, _PT, _PB, _HIN, _SIG, _ASP, _HPREV, _DT, _SQ, _ALPHA,
  _NF, _NA) = range(18)
+# after them: the last residual's log h0, its two loads and film (reused for the root)
+_LAST, _LAST_WH, _LAST_WA, _LAST_FILM = 18, 19, 20, 21
+_SIZE = _LAST_FILM + 9
 
 
 @njit(**_JIT)
@@ -37,8 +40,11 @@ def _parts(h0, P):
 
 @njit(**_JIT)
 def _residual(log_h, P):
-    """Film plus asperity load minus the face load [N/m]."""
-    W_h, W_a, _ = _parts(math.exp(log_h), P)
+    """Film plus asperity load minus the face load [N/m]; the parts are kept in P."""
+    W_h, W_a, film = _parts(math.exp(log_h), P)
+    P[_LAST], P[_LAST_WH], P[_LAST_WA] = log_h, W_h, W_a
+    for k in range(9):
+        P[_LAST_FILM + k] = film[k]
     return W_h + W_a - P[_LOAD]
 
 
@@ -72,6 +78,10 @@ def contact(P, guess, h_max):
         a, b = lo, hi
     x = _root(a, b, fa, fb, P, 1e-10, 4.0 * np.finfo(np.float64).eps)  # h0 to 1e-10 relative
     h0 = math.exp(x)
+    if x == P[_LAST]:  # the root is the last point evaluated: its film is at hand
+        f = P[_LAST_FILM:_LAST_FILM + 9]
+        return FILM, h0, P[_LAST_WH], P[_LAST_WA], (f[0], f[1], f[2], f[3], f[4], f[5], f[6],
+                                                      f[7], f[8])
     W_h, W_a, film = _parts(h0, P)
     return FILM, h0, W_h, W_a, film
 
@@ -79,6 +89,7 @@ def contact(P, guess, h_max):
 def parameters(width, curvature, offset, taper, load, U_down, mu, p_top, p_bottom, h_in, sigma,
                asperity_prefactor, h_prev, dt, squeeze, alpha, n_film, n_asperity):
     """The parameter vector of :func:`contact`."""
-    return np.array([width, curvature, offset, taper, load, U_down, mu, p_top, p_bottom, h_in,
-                     sigma, asperity_prefactor, h_prev, dt, float(squeeze), alpha, n_film,
-                     n_asperity])
+    P = np.full(_SIZE, np.nan)
+    P[:_LAST] = (width, curvature, offset, taper, load, U_down, mu, p_top, p_bottom, h_in, sigma,
+                 asperity_prefactor, h_prev, dt, float(squeeze), alpha, n_film, n_asperity)
+    return P

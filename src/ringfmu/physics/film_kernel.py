@@ -210,7 +210,7 @@ def _face(P, x, h, w, a):
         x[j] = j * dx if j < n - 1 else width
         h[j] = gap(x[j], P[_H0], width, P[_CURV], P[_OFF], P[_TAPER], rev)
         px, hs = _factors(h[j], P[_SIG])
-        w[j] = 12.0 * P[_MU] / (px * h[j] ** 3)
+        w[j] = 12.0 * P[_MU] / (px * (h[j] * h[j] * h[j]))
         a[j] = 0.5 * P[_U] * (h[j] + hs)
 
 
@@ -233,7 +233,7 @@ def _pressure(xi1, q1, P, x, h, dp, p, w, a, on_face):
             x[j] = xi1 + j * dx1 if j < n - 1 else width
             h[j] = gap(x[j], h0, width, P[_CURV], P[_OFF], P[_TAPER], rev)
             px, hs = _factors(h[j], sigma)
-            dp[j] = 12.0 * mu * (0.5 * U * (h[j] + hs) - (q1 - hdot * (x[j] - xi1))) / (px * h[j] ** 3)
+            dp[j] = 12.0 * mu * (0.5 * U * (h[j] + hs) - (q1 - hdot * (x[j] - xi1))) / (px * (h[j] * h[j] * h[j]))
     p[0] = p1
     for j in range(1, n):
         p[j] = p[j - 1] + 0.5 * (dp[j] + dp[j - 1]) * (x[j] - x[j - 1])

@@ -13,13 +13,18 @@ from numba import njit, vectorize
 OK, FLOODED = 0, 1
 
 
+@njit(cache=True, nogil=True)
+def _shear(h, inv_H, mu_ratio):
+    b = h * inv_H  # the kernel divides once per row, not per face
+    d = 1.0 - b
+    return mu_ratio * b * b * (3.0 + b) / (d * d * d)
+
+
 @vectorize(["float64(float64, float64, float64)"], nopython=True, cache=True)
 def shear_factor(h, H, mu_ratio):
     """Oil flow per gas flow, seed 000 Eq. 15: (mu_g/mu_o) beta^2 (3 + beta) / (1 - beta)^3
-    with beta = h / H (a compiled ufunc: numpy callers and the kernel share it)."""
-    b = h / H
-    d = 1.0 - b
-    return mu_ratio * b * b * (3.0 + b) / (d * d * d)
+    with beta = h / H (a compiled ufunc: numpy callers and the kernel share its formula)."""
+    return _shear(h, 1.0 / H, mu_ratio)
 
 
 @njit(cache=True, nogil=True)
@@ -37,37 +42,39 @@ def advance(h, qx, qy, H_c, H_f, mu_ratio, nu_oil, a_p, supply, i_supply, i_in, 
     Fy = np.empty((ny + 1, nx))
     scale = np.empty((ny, nx))
     inertia = -a_p / (3.0 * nu_oil)  # q = inertia * h^3, + downward
+    dt_area = dt / area
     acc_s = acc_loc = acc_gap = acc_groove = 0.0
     for _ in range(n_sub):
         h[0, i_supply] += supply * dt / area
         for j in range(ny):
             # x faces: face i between cells i-1 and i (periodic); the donor is upstream
-            Hc = H_c[j]
-            for i in range(nx):
+            inv = 1.0 / H_c[j]
+            q = qx[j, 0]
+            Fx[j, 0] = _shear(h[j, nx - 1] if q > 0 else h[j, 0], inv, mu_ratio) * q * dy
+            for i in range(1, nx):  # (the periodic column peeled off: the loop vectorizes)
                 q = qx[j, i]
-                donor = (h[j, i - 1] if i > 0 else h[j, nx - 1]) if q > 0 else h[j, i]
-                Fx[j, i] = shear_factor(donor, Hc, mu_ratio) * q * dy
+                Fx[j, i] = _shear(h[j, i - 1] if q > 0 else h[j, i], inv, mu_ratio) * q * dy
             # y face above row j: the upper flank (j = 0) takes oil only through the gap
             # with reverse gas flow; inside, gas shear and inertia from the upstream row
             if j == 0:
                 for i in range(nx):
                     Fy[0, i] = 0.0
                 if qy[0, i_in] < 0:
-                    Fy[0, i_in] = shear_factor(h[0, i_in], H_f[0], mu_ratio) * qy[0, i_in] * dx
+                    Fy[0, i_in] = _shear(h[0, i_in], 1.0 / H_f[0], mu_ratio) * qy[0, i_in] * dx
             else:
-                Hf = H_f[j]
+                inv = 1.0 / H_f[j]
                 for i in range(nx):
                     q = qy[j, i]
                     donor = h[j - 1, i] if q > 0 else h[j, i]
                     lifted = h[j - 1, i] if inertia > 0 else h[j, i]
-                    Fy[j, i] = (shear_factor(donor, Hf, mu_ratio) * q * dx
+                    Fy[j, i] = (_shear(donor, inv, mu_ratio) * q * dx
                                 + inertia * lifted * lifted * lifted * dx)
         # lower flank: gas into the groove / the gap, inertia at the gap and the open flank
-        Hf = H_f[ny]
+        inv = 1.0 / H_f[ny]
         for i in range(nx):
             hb = h[ny - 1, i]
             q = qy[ny, i]
-            gas = shear_factor(hb, Hf, mu_ratio) * q * dx if q > 0 else 0.0
+            gas = _shear(hb, inv, mu_ratio) * q * dx if q > 0 else 0.0
             thrown = 0.0
             if inertia > 0:
                 thrown = (1.0 if i == i_out else groove_open) * inertia * hb * hb * hb * dx
@@ -77,33 +84,36 @@ def advance(h, qx, qy, H_c, H_f, mu_ratio, nu_oil, a_p, supply, i_supply, i_in, 
             for i in range(nx):
                 right = Fx[j, i + 1] if i < nx - 1 else Fx[j, 0]
                 out = (max(-Fx[j, i], 0.0) + max(right, 0.0)
-                       + max(-Fy[j, i], 0.0) + max(Fy[j + 1, i], 0.0))
+                       + max(-Fy[j, i], 0.0) + max(Fy[j + 1, i], 0.0)) * dt
                 content = h[j, i] * area
-                scale[j, i] = content / max(out * dt, 1e-300) if out * dt > content else 1.0
-        for j in range(ny):
-            for i in range(nx):
-                if Fx[j, i] > 0:
-                    Fx[j, i] *= scale[j, i - 1] if i > 0 else scale[j, nx - 1]
-                else:
-                    Fx[j, i] *= scale[j, i]
+                scale[j, i] = content / max(out, 1e-300) if out > content else 1.0
+        # the capped fluxes and the update, row by row (each row's lower face scaled first)
         top = bottom = 0.0
         for i in range(nx):
-            Fy[0, i] *= scale[0, i]
+            Fy[0, i] *= scale[0, i]  # only outflow (upward) exists there
             top += Fy[0, i]
-            for j in range(1, ny):
-                Fy[j, i] *= scale[j - 1, i] if Fy[j, i] > 0 else scale[j, i]
-            Fy[ny, i] *= scale[ny - 1, i]
-            bottom += Fy[ny, i]
         flooded = -1
         for j in range(ny):
+            Fx[j, 0] *= scale[j, nx - 1] if Fx[j, 0] > 0 else scale[j, 0]
+            for i in range(1, nx):
+                Fx[j, i] *= scale[j, i - 1] if Fx[j, i] > 0 else scale[j, i]
+            if j < ny - 1:
+                for i in range(nx):
+                    Fy[j + 1, i] *= scale[j, i] if Fy[j + 1, i] > 0 else scale[j + 1, i]
+            else:
+                for i in range(nx):
+                    Fy[ny, i] *= scale[ny - 1, i]
+                    bottom += Fy[ny, i]
             limit = beta_max * H_c[j]
             for i in range(nx):
                 right = Fx[j, i + 1] if i < nx - 1 else Fx[j, 0]
                 div = (right - Fx[j, i]) + (Fy[j + 1, i] - Fy[j, i])
-                v = max(h[j, i] - dt * div / area, 0.0)  # round-off below zero only
-                h[j, i] = v
-                if v >= limit and flooded < 0:
-                    flooded = j * nx + i
+                h[j, i] = max(h[j, i] - div * dt_area, 0.0)  # round-off below zero only
+            if flooded < 0:
+                for i in range(nx):
+                    if h[j, i] >= limit:
+                        flooded = j * nx + i
+                        break
         gap = Fy[ny, i_out] * dt
         acc_s += supply * dt
         acc_loc += -top * dt
@@ -112,3 +122,25 @@ def advance(h, qx, qy, H_c, H_f, mu_ratio, nu_oil, a_p, supply, i_supply, i_in, 
         if flooded >= 0:
             return FLOODED, flooded // nx, flooded % nx, acc_s, acc_loc, acc_gap, acc_groove
     return OK, -1, -1, acc_s, acc_loc, acc_gap, acc_groove
+
+
+@njit(cache=True, nogil=True)
+def face_flows(weights, Qc, Q_top, Q_in, i_in, storage, dx, dy):
+    """``land_oil.far_field``'s face flows from the circumferential flow Qc (nx,) at the
+    x faces and the row shares (ny,): (qx (ny, nx), qy (ny + 1, nx)) [m^2/s], the same
+    arithmetic in one pass."""
+    ny, nx = weights.shape[0], Qc.shape[0]
+    qx, qy = np.empty((ny, nx)), np.empty((ny + 1, nx))
+    for i in range(nx):
+        top = Q_top / nx
+        if i == i_in:
+            top += Q_in
+        qy[0, i] = top / dx
+        running = 0.0
+        right = Qc[i + 1] if i < nx - 1 else Qc[0]
+        for j in range(ny):
+            Fx = weights[j] * Qc[i]
+            qx[j, i] = Fx / dy
+            running += (Fx - weights[j] * right) - storage  # in through face i, out through i+1
+            qy[j + 1, i] = (top + running) / dx
+    return qx, qy

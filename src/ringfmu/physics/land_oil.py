@@ -120,13 +120,11 @@ def far_field(land: Land, weights, i_in: int, i_out: int, Q_in: float, Q_out: fl
     x_faces = np.arange(nx) * dx
     Qc = circumferential_flow(x_faces, land.circumference, [(i_in + 0.5) * dx, (i_out + 0.5) * dx],
                               [Q_in, -Q_out], Q_in - Q_out)
-    Fx = weights[:, None] * Qc[None, :]  # volume flow through each x face [m^3/s]
-    Fy = np.empty((ny + 1, nx))
-    Fy[0] = Q_top / nx
-    Fy[0, i_in] += Q_in
-    net_x = Fx - np.roll(Fx, -1, axis=1)  # in through face i, out through face i+1
-    Fy[1:] = Fy[0] + np.cumsum(net_x - storage, axis=0)
-    return GasField(qx=Fx / dy, qy=Fy / dx)
+    # volume flows through the x faces, weights x Qc; through the y faces from the top
+    # flank down, each row adding its net inflow less its storage (compiled)
+    qx, qy = land_kernel.face_flows(np.asarray(weights, dtype=float), Qc, float(Q_top),
+                                    float(Q_in), int(i_in), storage, dx, dy)
+    return GasField(qx=qx, qy=qy)
 
 
 @dataclass

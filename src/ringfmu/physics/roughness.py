@@ -36,7 +36,7 @@ def phi_x(H):
 def phi_s(H):
     """Shear flow factor (gamma = 1) [-]."""
     if H <= 5.0:
-        return 1.899 * H**0.98 * math.exp(-0.92 * H + 0.05 * H * H)
+        return 1.899 * math.exp(0.98 * math.log(H) - 0.92 * H + 0.05 * H * H)  # H^0.98 e^(...)
     return 1.126 * math.exp(-0.25 * H)
 
 

@@ -106,6 +106,10 @@ def _interface():
     return params + ins + outs
 
 
+_SECTOR_NAMES = tuple(tuple(f"h_{half}{k}" for k in range(1, N_SECTORS + 1))
+                      for half in ("upper", "lower"))
+
+
 class OilTransport(RingSlave):
     """Oil film on the second land: supply, gas- and inertia-driven transport, release, LOC."""
 
@@ -144,6 +148,8 @@ class OilTransport(RingSlave):
         self.oil = make_oil(self)
         self.film = land_oil.initial_state(self.land, self.h_initial)
         self._used = False
+        edges = np.linspace(0, self.land.nx, N_SECTORS + 1).round().astype(int)
+        self._sectors = edges[:-1], np.diff(edges)
 
     def step(self, t, h):
         x = lambda phi: phi / 360.0 * self.land.circumference
@@ -177,9 +183,9 @@ class OilTransport(RingSlave):
         self.residence_time = self.m_oil_land2 / mean_supply if mean_supply > 0 else 0.0
         self.h_max, self.h_mean = float(f.h.max()), float(f.h.mean())
         self.predictor_active = bool(self._used)
-        edges = np.linspace(0, self.land.nx, N_SECTORS + 1).round().astype(int)
+        starts, widths = self._sectors
         half = self.land.ny // 2
-        for name, rows in (("upper", f.h[:half]), ("lower", f.h[half:])):
-            means = np.add.reduceat(rows.sum(axis=0), edges[:-1]) / (np.diff(edges) * len(rows))
-            for k in range(N_SECTORS):
-                setattr(self, f"h_{name}{k + 1}", float(means[k]))
+        for names, rows in zip(_SECTOR_NAMES, (f.h[:half], f.h[half:])):
+            means = np.add.reduceat(rows.sum(axis=0), starts) / (widths * len(rows))
+            for name, v in zip(names, means.tolist()):
+                setattr(self, name, v)
