@@ -93,8 +93,8 @@ class Liner:
     def dz(self) -> float:
         return self.z_max / self.n_nodes
 
-    def temperature(self, z):
-        return self.T_top + (self.T_bottom - self.T_top) * np.clip(z / self.z_max, 0.0, 1.0)
+    def temperature(self, z: float) -> float:
+        return self.T_top + (self.T_bottom - self.T_top) * min(max(z / self.z_max, 0.0), 1.0)
 
 
 def initial_state(liner: Liner, h0: float) -> LinerState:
@@ -104,13 +104,16 @@ def initial_state(liner: Liner, h0: float) -> LinerState:
 
 def _sweep(liner: Liner, h: np.ndarray, z0: float, z1: float):
     """The nodes touched between z0 and z1 (a slice), the fraction of each swept and the
-    oil volume there [m^2]."""
+    oil volume there [m^2].  A step sweeps a few nodes: plain floats beat numpy here."""
     lo, hi = min(z0, z1), max(z0, z1)
     dz = liner.dz
     first, last = max(int(lo // dz), 0), min(int(hi // dz) + 1, liner.n_nodes)
-    k = np.arange(first, last)
-    frac = np.clip((np.minimum((k + 1) * dz, hi) - np.maximum(k * dz, lo)) / dz, 0.0, 1.0)
-    return slice(first, last), frac, float(np.sum(frac * h[first:last]) * dz)
+    frac = [min(max((min((k + 1) * dz, hi) - max(k * dz, lo)) / dz, 0.0), 1.0)
+            for k in range(first, last)]
+    met = 0.0
+    for f, v in zip(frac, h[first:last].tolist()):
+        met += f * v
+    return slice(first, last), np.array(frac), met * dz
 
 
 @dataclass
