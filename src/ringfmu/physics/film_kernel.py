@@ -28,6 +28,7 @@ from numba import njit
 from .roughness import F52, H_MIN, phi_s, phi_x
 
 FILM, UNTOUCHED, FALLBACK = 0, 1, 2
+_LOCK = math.exp(50.0)  # largest viscosity ratio of Barus' law: the film locks beyond it
 #: above this h0 / sigma the flow factors differ from 1 by < 3 %: the smooth closed form serves
 SMOOTH_H = 6.0
 _JIT = dict(cache=True, nogil=True)
@@ -215,13 +216,15 @@ def _face(P, x, h, w, a):
 
 
 @njit(**_JIT)
-def _pressure(xi1, q1, P, x, h, dp, p, w, a, on_face):
+def _pressure(xi1, q1, P, x, h, dp, p, w, a, on_face, viscosity=False):
     """Film pressure from the inlet xi1 with flux q1 on n nodes to the trailing edge
     (``ring_film`` module docstring): fills the nodes x, gap h, gradient dp and pressure p
     (Barus' law applied), and returns the Reynolds exit: the first node after the first
     falling one where dp turns non-negative (the film ruptures), else the trailing edge.
     ``on_face``: x, h, w, a hold the face grid (:func:`_face`) and the inlet is the
-    leading edge, whose grid it is."""
+    leading edge, whose grid it is.  ``viscosity``: w is left holding the Barus
+    viscosity over mu at the nodes, exp(alpha (p - p1)) = 1 / (1 - alpha p_reduced),
+    capped at the lock, so that the shear needs no exponential."""
     width, h0, U, hdot, mu, sigma = P[_W], P[_H0], P[_U], P[_HDOT], P[_MU], P[_SIG]
     p1, alpha, n, rev = P[_PL], P[_ALPHA], int(P[_N]), P[_REV] != 0.0
     if on_face and xi1 == 0.0:
@@ -243,9 +246,13 @@ def _pressure(xi1, q1, P, x, h, dp, p, w, a, on_face):
             if arg > 0.0:
                 p[j] = p1 - math.log(arg) / alpha
                 dp[j] = dp[j] / arg
+                if viscosity:
+                    w[j] = min(1.0 / arg, _LOCK)
             else:  # beyond 1/alpha the viscosity locks: a trial flux gets a huge pressure
                 p[j] = 1e30
                 dp[j] = 1e30
+                if viscosity:
+                    w[j] = _LOCK
     first_neg = -1
     for j in range(n):
         if dp[j] < 0.0:
@@ -367,7 +374,7 @@ def film(width, curvature, offset, taper, h0, U, hdot, mu, sigma, p_lead, p_trai
     x, h, w, a, dp, p = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     status, xi1, q1 = direct_inlet(P, h_in, x, h, w, a)
     if status == FILM:
-        k = _pressure(xi1, q1, P, x, h, dp, p, w, a, True)
+        k = _pressure(xi1, q1, P, x, h, dp, p, w, a, True, True)
         p_hi, p_lo = p[:k + 1].max(), p[:k + 1].min()
         # exact to the grid; far off, the film is one the direct solution does not cover
         if abs(p[k] - p_trail) > 2e-2 * (p_hi - min(p_lo, p_trail)) + 1e-9 * p_trail:
@@ -375,7 +382,7 @@ def film(width, curvature, offset, taper, h0, U, hdot, mu, sigma, p_lead, p_trai
     if status == FALLBACK:
         status, xi1, q1 = search_inlet(P, h_in)
         if status == FILM:
-            k = _pressure(xi1, q1, P, x, h, dp, p, w, a, False)
+            k = _pressure(xi1, q1, P, x, h, dp, p, w, a, False, True)
     if status == UNTOUCHED:
         return _untouched(width, supply, h_in, p_lead, p_trail)
     # load above the gas pressure (linear over the face from p_lead to p_trail) and shear
@@ -383,7 +390,7 @@ def film(width, curvature, offset, taper, h0, U, hdot, mu, sigma, p_lead, p_trai
     slope = (p_trail - p_lead) / width
     for j in range(k + 1):
         load = p[j] - (p_lead + slope * x[j])
-        mu_p = mu * math.exp(min(alpha * (p[j] - p_lead), 50.0)) if alpha != 0.0 else mu  # lock: capped
+        mu_p = mu * w[j] if alpha != 0.0 else mu  # Barus, capped at the lock (_pressure)
         tau = mu_p * U / h[j] + 0.5 * h[j] * dp[j]  # on the ring surface, in the liner direction
         if j > 0:
             step = x[j] - x[j - 1]

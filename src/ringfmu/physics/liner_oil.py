@@ -190,10 +190,13 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
             lands = () if streak_gap else (rings[i].lands if moving < 0 else rings[i].lands[::-1])
             for j, land in enumerate(lands):
                 load = (streak_loads[i] if t == 1 else loads[i]) / len(rings[i].lands)
+                clearance = streak_clearance[i] if t == 1 else 0.0
                 c = _land_contact(land, load, U_down, mu, p_above[i], p_below[i], h_in, surfaces,
-                                  streak_clearance[i] if t == 1 else 0.0, last_h0.get((t, i, j)),
-                                  dt, oil.alpha0)
-                last_h0[(t, i, j)] = c.h0
+                                  clearance, last_h0.get((t, i, j)), dt, oil.alpha0)
+                if load > 0.0 and clearance == 0.0 and c.W_h == 0.0 and c.W_a == 0.0:
+                    last_h0.pop((t, i, j), None)  # lifted off: it lands again without squeeze memory
+                else:
+                    last_h0[(t, i, j)] = c.h0
                 contacts.append(c)
                 h_in = min(c.film.h_left if c.film else h_in, h_in)  # never more than it has
             h_left = h_in
@@ -221,7 +224,11 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
 def _land_contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, clearance, h_last=None,
                   dt=None, alpha=0.0):
     """Contact of one land; with a local clearance the land floats that far off the liner,
-    with no load (the ring collapsed radially) it leaves the oil alone."""
+    with no load (the ring collapsed radially) it leaves the oil alone, and so it does
+    when the film would carry more than its load at any film thickness: the gas pressure
+    across the wetted face (p_top to p_bottom over the face, seed 000 Eq. 3) exceeds the
+    local ring load, which pushes the face off the liner (seen on the streak where the
+    conformability leaves a ring a few N/m, and at a flooded inlet near the dead centres)."""
     if load <= 0.0:
         return ring_liner.Contact(max(h_in, clearance), 0.0, 0.0, 0.0, 0.0, None)
     if clearance > 0.0:
@@ -231,7 +238,7 @@ def _land_contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, clear
         return ring_liner.Contact(h0, film.W if film else 0.0, 0.0, film.F if film else 0.0,
                                   abs((film.F if film else 0.0) * U_down), film)
     return ring_liner.contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces,
-                              guess=h_last, h_prev=h_last, dt=dt, alpha=alpha)
+                              guess=h_last, h_prev=h_last, dt=dt, alpha=alpha, lift_off=True)
 
 
 def liner_volume(liner: Liner, state: LinerState) -> np.ndarray:

@@ -70,7 +70,7 @@ U_SQUEEZE = contact_kernel.U_SQUEEZE
 
 
 def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max=50e-6,
-            guess=None, h_prev=None, dt=None, alpha=0.0) -> Contact:
+            guess=None, h_prev=None, dt=None, alpha=0.0, lift_off=False) -> Contact:
     """Minimum film at which film and asperities carry ``load``.
 
     Parameters
@@ -100,6 +100,10 @@ def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max
         keeps the ring off the liner through the reversal.
     alpha : float
         Pressure-viscosity coefficient (Barus) [1/Pa].
+    lift_off : bool
+        A load the film carries above h_max even so (the gas pressure across a flooded
+        or wetted face exceeds the local ring load: the face is pushed off the liner)
+        gives a lifted face: h0 = h_max, no film, no load carried, instead of an error.
     """
     if not load > 0.0:
         raise ValueError(f"face load = {load:g} N/m must be positive: the ring has left the liner")
@@ -110,6 +114,8 @@ def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max
         h_prev if squeeze else 0.0, dt if squeeze else 0.0, squeeze, alpha, ring_film.N_GRID,
         ASPERITY_NODES)
     status, h0, W_h, W_a, film = contact_kernel.contact(P, -1.0 if guess is None else guess, h_max)
+    if status == contact_kernel.TOO_THICK and lift_off:
+        return Contact(h_max, 0.0, 0.0, 0.0, 0.0, None)
     if status == contact_kernel.TOO_THICK:
         raise ValueError(f"face load = {load:g} N/m is carried with more than {h_max:g} m of film")
     if status == contact_kernel.OVERLOAD:
