@@ -5,7 +5,6 @@ import pytest
 from fmpy.ssp.ssd import read_ssd
 from lxml import etree
 
-from ringfmu.cli import main
 from ringfmu.master import scenario, ssp
 
 
