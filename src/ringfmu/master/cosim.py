@@ -240,10 +240,11 @@ class Master:
     def _push(self, unit, values, fallback=None):
         # one setReal per unit; a unit later in the order has no value yet at
         # initialization: the input keeps its start value until then
-        if fallback is not None:  # values first, else the fallback's
-            values = {key: values[key] if key in values else fallback[key]
-                      for key, _ in self.inputs[unit.name] if key in values or key in fallback}
-        pairs = [(vr, values[key]) for key, vr in self.inputs[unit.name] if key in values]
+        if fallback is None:
+            pairs = [(vr, values[key]) for key, vr in self.inputs[unit.name] if key in values]
+        else:  # values first, else the fallback's
+            pairs = [(vr, values[key] if key in values else fallback[key])
+                     for key, vr in self.inputs[unit.name] if key in values or key in fallback]
         if pairs:
             unit.fmu.setReal([vr for vr, _ in pairs], [v for _, v in pairs])
 
