@@ -48,6 +48,26 @@ def test_periodic_replay_gives_the_oil_of_full_stepping(fmu_dir):
         _last(full, "OilTransport.m_supplied@end"), rel=1e-12)
 
 
+def test_a_cycle_replayed_at_the_slow_step_equals_replay_step_by_step(fmu_dir, monkeypatch):
+    """The slow units get the same inputs (the same means, summed in the same order);
+    the cycle means of their outputs agree up to round-off."""
+    sc = _scenario(replay=True, periodic_tol=5e-3, check_every=3, slow_step_deg=6.0)
+    whole = cosim.run(sc, fmu_dir=fmu_dir, cycles=8, progress=False, trace_cycles=1)
+    monkeypatch.setattr(cosim.Master, "can_replay_cycle", lambda self: False)
+    stepped = cosim.run(sc, fmu_dir=fmu_dir, cycles=8, progress=False, trace_cycles=1)
+    assert whole["events"] == stepped["events"]
+    assert sum(text.startswith("replay") for _, text in whole["events"]) >= 2  # and a check
+    for a, b in zip(whole["cycles"], stepped["cycles"]):
+        assert a.keys() == b.keys()
+        for key in a:
+            if key.endswith("@end"):  # the states: the same inputs, the same sequence
+                assert a[key] == b[key], key
+            else:
+                assert a[key] == pytest.approx(b[key], rel=1e-12, abs=1e-300), key
+    for name, column in whole["columns"].items():
+        np.testing.assert_array_equal(stepped["columns"][name], column, err_msg=name)
+
+
 def test_slow_units_at_twice_the_step_keep_the_oil_and_the_vapour(fmu_dir):
     """Stated tolerance: 2 % on land oil and evaporated mass after 3 cycles."""
     base = cosim.run(_scenario(), fmu_dir=fmu_dir, cycles=3, progress=False)

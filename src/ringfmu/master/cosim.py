@@ -269,6 +269,67 @@ class Master:
         unit.time += h
         self._read(unit)
 
+    # --- one replayed cycle, at the slow step --------------------------------------------
+    def can_replay_cycle(self) -> bool:
+        """A whole cycle can be replayed at once: replaying, at a cycle's start, nothing
+        recorded or driven step by step."""
+        st = self.state
+        return (st.replaying and st.step % self.steps_per_cycle == 0 and not self.record
+                and self.driver is None)
+
+    def replay_cycle(self):
+        """One replayed cycle with the slow units stepped on the reference cycle's means
+        (taken once per reference: the fast units repeat it).  Gives what as many
+        :meth:`advance` calls give (the slow units' cycle means up to round-off), without
+        a master step per fast step."""
+        st, plan = self.state, self._plan()
+        S = self.slow_every
+        sums = {}
+        for j, values in enumerate(plan.inputs):
+            for u, (vrs, keys) in zip(self.slow, plan.pushed):
+                fed = values[u.name] + [st.latest[key] for key in keys]
+                if fed:
+                    u.fmu.setReal(vrs, fed)
+                previous = st.arrays[u.name]
+                self._step(u, self.h * S)
+                total = sums.get(u.name)
+                part = previous * (S - 1) + st.arrays[u.name]
+                sums[u.name] = part if total is None else total + part
+        self._apply(plan.end)
+        st.cycle_sum = {**plan.fast_sums, **sums}
+        st.cycle_steps = self.steps_per_cycle
+        st.step += self.steps_per_cycle
+        self._end_of_cycle()
+
+    def _plan(self):
+        """What a replayed cycle feeds the slow units, per slow step (the means of the
+        handover signals, summed in the order of :meth:`advance`), and the fast units'
+        cycle sums and last outputs."""
+        st = self.state
+        if getattr(self, "_replay_plan", (None,))[0] is not st.reference:
+            S = self.slow_every
+            handover = set(self.handover)
+            inputs = []
+            for j in range(0, self.steps_per_cycle, S):
+                totals = {}
+                for snap in st.reference[j:j + S]:
+                    for key in self.handover:
+                        totals[key] = totals.get(key, 0.0) + float(snap[key[0]][self.index[key]])
+                inputs.append({u.name: [totals[key] / S for key, _ in self.inputs[u.name]
+                                        if key in handover] for u in self.slow})
+            pushed = [([vr for key, vr in self.inputs[u.name] if key in handover]
+                       + [vr for key, vr in self.inputs[u.name] if key not in handover],
+                       [key for key, _ in self.inputs[u.name] if key not in handover])
+                      for u in self.slow]
+            fast_sums = {}
+            for snap in st.reference:
+                for name, values in snap.items():
+                    total = fast_sums.get(name)
+                    fast_sums[name] = values.copy() if total is None else total + values
+            plan = _ReplayPlan(inputs, pushed, fast_sums, st.reference[-1])
+            self._replay_plan = (st.reference, plan)
+        return self._replay_plan[1]
+
     # --- one fast step ----------------------------------------------------------------
     def advance(self):
         st = self.state
@@ -411,6 +472,14 @@ class Master:
                 u.fmu.freeInstance()
 
 
+@dataclass
+class _ReplayPlan:
+    inputs: list  # per slow step: slow unit -> its handover inputs (means)
+    pushed: list  # per slow unit: (value references, keys taken from the latest values)
+    fast_sums: dict  # fast unit -> sum of its outputs over the reference cycle
+    end: dict  # fast unit -> its outputs at the cycle's end
+
+
 def _cycle_difference(a, b, keys, index):
     """Largest root-mean-square difference between two cycles of handover signals, relative
     to each signal's largest magnitude (an event one step earlier, e.g. a ring lifting,
@@ -466,7 +535,11 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
                    desc=scenario.path.stem)
         while st.step < n_steps:
             done = st.cycle
-            master.advance()
+            if (master.can_replay_cycle()
+                    and st.step + master.steps_per_cycle <= max(first_traced, 0)):
+                master.replay_cycle()
+            else:
+                master.advance()
             if st.step > first_traced:
                 st.traces.append((st.step * master.h, dict(st.latest)))
             if st.cycle > done:
