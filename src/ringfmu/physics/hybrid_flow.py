@@ -10,6 +10,7 @@ window's edges, so the two models meet there.
 """
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -59,6 +60,39 @@ def hybrid_field(land: Land, weights, predictor, i_in, i_out, Q_in, Q_out, Q_top
     field.qx[:, idx] = _bilinear(qx_n * scale, *at_x)  # qx at the x faces (rows' centres)
     field.qy[1:-1, cells] = _bilinear(qy_n * scale, *at_y)  # qy at the interior y faces
     return field, True
+
+
+class FieldMemo:
+    """:func:`hybrid_field` of one land, remembered for its last inputs.
+
+    The gas field is a function of the gas inputs alone (not of the oil), and a periodic
+    cycle (the master's replay) brings the same inputs back every cycle, so its fields
+    are solved once.  The fields kept take at most ``memory`` bytes; they are read-only
+    (shared with the caller).  Not part of a pickled state (a restored one starts empty).
+    """
+
+    def __init__(self, land: Land, weights, predictor, memory=64e6):
+        self.land, self.weights, self.predictor = land, weights, predictor
+        cells = land.ny * land.nx + (land.ny + 1) * land.nx
+        self.size = max(8, int(memory // (8 * cells)))
+        self._fields = OrderedDict()
+
+    def __call__(self, i_in, i_out, Q_in, Q_out, Q_top, Q_bottom, gap_width, p_in, p_out):
+        key = (i_in, i_out, Q_in, Q_out, Q_top, Q_bottom, gap_width, p_in, p_out)
+        hit = self._fields.get(key)
+        if hit is not None:
+            self._fields.move_to_end(key)
+            return hit
+        field, used = hybrid_field(self.land, self.weights, self.predictor, *key)
+        field.qx.setflags(write=False)
+        field.qy.setflags(write=False)
+        self._fields[key] = field, used
+        if len(self._fields) > self.size:
+            self._fields.popitem(last=False)
+        return field, used
+
+    def __getstate__(self):
+        return {**self.__dict__, "_fields": OrderedDict()}
 
 
 @lru_cache(maxsize=64)
@@ -114,8 +148,9 @@ class LandFlows:
 
 
 def drive_for(land: Land, weights, predictor, flows: LandFlows, oil, T_oil, a_p, supply_mass,
-              x_supply, x_in, x_out, gap_width, groove_open):
-    """The :class:`~.land_oil.Drive` of one step and whether the predictor was used.
+              x_supply, x_in, x_out, gap_width, groove_open, memo: FieldMemo | None = None):
+    """The :class:`~.land_oil.Drive` of one step and whether the predictor was used
+    (the gas field from ``memo`` when given, a :class:`FieldMemo` of the same land).
 
     Gas volume flows at the land's density (isothermal ideal gas), mu_gas by
     Sutherland, oil viscosity and density by :mod:`~.oil` at T_oil [K].  The film is
@@ -124,9 +159,10 @@ def drive_for(land: Land, weights, predictor, flows: LandFlows, oil, T_oil, a_p,
     """
     rho_gas = flows.p_land / (R_AIR * flows.T_gas)
     i_in, i_out = land.cell(x_in), land.cell(x_out)
-    field, used = hybrid_field(land, weights, predictor, i_in, i_out, flows.mdot_in / rho_gas,
-                               flows.mdot_out / rho_gas, flows.mdot_top / rho_gas,
-                               flows.mdot_bottom / rho_gas, gap_width, flows.p_in, flows.p_land)
+    field_of = memo or (lambda *args: hybrid_field(land, weights, predictor, *args))
+    field, used = field_of(i_in, i_out, flows.mdot_in / rho_gas, flows.mdot_out / rho_gas,
+                           flows.mdot_top / rho_gas, flows.mdot_bottom / rho_gas, gap_width,
+                           flows.p_in, flows.p_land)
     mu_oil = float(oil_props.viscosity(oil, T_oil))
     rho_oil = float(oil_props.density(oil, T_oil))
     drive = Drive(gas=field, mu_ratio=float(gas_viscosity(flows.T_gas)) / mu_oil,

@@ -96,6 +96,25 @@ def diffusion_coefficient(sp: Species, T, p):
             / (p * (sp.v ** (1.0 / 3.0) + V_AIR ** (1.0 / 3.0)) ** 2))
 
 
+def transfer_coefficients(species, T_int):
+    """Per species, the flux per unit mole fraction and per h_gas / p_gas, seed 000 Eq. 19-24:
+    mdot_i = (h_gas / p_gas) chi_i C_i(T_int).
+
+    rho ~ p and D ~ 1/p (Eq. 21), so g_i = (h / c_p) (rho c_p D_i / k)^(2/3) is p-free
+    at fixed h, and eps_i = chi_i p_s,i M_i / (p M_air) carries the 1/p.  C depends on
+    the interface temperature only, so a liner's nodes compute it once.
+
+    T_int : ndarray (...) [K]; returns ndarray (..., n_species) [kg Pa K / J].
+    """
+    T = np.asarray(T_int, dtype=float)
+    rho_over_p, cp, k = air_properties(T, 1.0)
+    out = np.empty(T.shape + (len(species),))
+    for i, sp in enumerate(species):
+        pD = diffusion_coefficient(sp, T, 1.0)  # p D [Pa m^2/s]
+        out[..., i] = (rho_over_p * cp * pD / k) ** (2.0 / 3.0) / cp * sp.p_sat(T) * sp.M / M_AIR
+    return out
+
+
 def evaporation_flux(species, chi, h_gas, T_int, p_gas):
     """Evaporated mass per area and time of each species, seed 000 Eq. 19-24.
 
@@ -116,20 +135,15 @@ def evaporation_flux(species, chi, h_gas, T_int, p_gas):
     ndarray (..., n_species)
         Mass flux [kg/(m^2 s)].
     """
-    T = np.asarray(T_int, dtype=float)[..., None]
-    rho, cp, k = air_properties(T, p_gas)
-    out = np.empty(np.broadcast_shapes(np.shape(chi), T.shape))
-    for i, sp in enumerate(species):
-        D = diffusion_coefficient(sp, T[..., 0], p_gas)
-        g = h_gas / cp[..., 0] * (rho[..., 0] * cp[..., 0] * D / k[..., 0]) ** (2.0 / 3.0)
-        eps = chi[..., i] * sp.p_sat(T[..., 0]) * sp.M / (p_gas * M_AIR)
-        out[..., i] = g * eps
-    return out
+    return h_gas / p_gas * chi * transfer_coefficients(species, T_int)
 
 
 def mole_fractions(species, mass):
     """Mole fractions from species masses per area (..., n_species); zero where dry."""
-    M = np.array([s.M for s in species])
+    return _mole_fractions(np.array([s.M for s in species]), mass)
+
+
+def _mole_fractions(M, mass):
     n = mass / M
     total = n.sum(axis=-1, keepdims=True)
     return np.divide(n, total, out=np.zeros_like(n), where=total > 0)
@@ -140,9 +154,22 @@ def evaporate(species, mass, h_gas, T_int, p_gas, dt, exposed):
 
     mass: (..., n_species) [kg/m^2]; exposed: boolean (...). Returns (new mass, removed).
     """
-    flux = evaporation_flux(species, mole_fractions(species, mass), h_gas, T_int, p_gas)
-    removed = np.where(exposed[..., None], np.minimum(flux * dt, mass), 0.0)
+    M = np.array([s.M for s in species])
+    removed = _removed(mass, transfer_coefficients(species, T_int), M, h_gas / p_gas, dt)
+    removed = np.where(exposed[..., None], removed, 0.0)
     return mass - removed, removed
+
+
+def _removed(mass, coefficients, M, h_over_p, dt):
+    """One step's evaporation from the film ``mass`` (..., n_species), at most all of it."""
+    return np.minimum(h_over_p * dt * _mole_fractions(M, mass) * coefficients, mass)
+
+
+@functools.lru_cache(maxsize=16)
+def _node_coefficients(species: tuple, T: bytes):
+    """transfer_coefficients at a liner's node temperatures, and the molar masses."""
+    return (transfer_coefficients(species, np.frombuffer(T)),
+            np.array([s.M for s in species]))
 
 
 @dataclass(frozen=True)
@@ -235,10 +262,17 @@ def vapor_step(liner: VaporLiner, state: VaporState, species, fresh, h_below, h_
         taken += dry[cells].sum(axis=0) * sector_area
         dry[cells] = h_dry * fresh
         laid += cells.sum() * h_dry * fresh * sector_area
-    exposed = liner.z < x_now  # above the top ring: open to the cylinder gas
-    below, out_b = evaporate(species, below, h_gas, liner.T, p_gas, dt, exposed & ~liner.dry)
-    dry, out_d = evaporate(species, dry, h_gas, liner.T[None, :], p_gas, dt,
-                           np.broadcast_to(exposed & liner.dry, dry.shape[:2]))
+    # open to the cylinder gas: the nodes above the top ring (z grows down: a prefix),
+    # below the dry region and in it
+    n_open = int(np.searchsorted(liner.z, x_now))
+    n_dry = int(np.count_nonzero(liner.dry))
+    coefficients, M = _node_coefficients(tuple(species), liner.T.tobytes())
+    h_over_p = h_gas / p_gas
+    out_b = _removed(below[n_dry:n_open], coefficients[n_dry:n_open], M, h_over_p, dt)
+    below[n_dry:n_open] -= out_b
+    n = min(n_open, n_dry)
+    out_d = _removed(dry[:, :n], coefficients[None, :n], M, h_over_p, dt)
+    dry[:, :n] -= out_d
     return VaporState(below, dry, laid, taken, state.evap_below + out_b.sum(axis=0) * area_z,
                       state.evap_dry + out_d.sum(axis=(0, 1)) * area_z / liner.n_phi)
 

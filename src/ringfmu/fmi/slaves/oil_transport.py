@@ -118,7 +118,7 @@ class OilTransport(RingSlave):
                    "ring gap (Fig. 10)")
     default_experiment_times = (0.0, 0.06, 1.0 / 12000.0)
     interface = _interface()
-    shared_state = ("land", "weights", "predictor", "oil")
+    shared_state = ("land", "weights", "predictor", "oil", "fields")
     resource_files = (WEIGHTS,)
 
     def check_parameters(self):
@@ -145,6 +145,7 @@ class OilTransport(RingSlave):
         if self.use_predictor:
             from ...physics.flow_predictor import FlowPredictor  # torch: only when used
             self.predictor = FlowPredictor(self._weights_path())
+        self.fields = hybrid_flow.FieldMemo(self.land, self.weights, self.predictor)
         self.oil = make_oil(self)
         self.film = land_oil.initial_state(self.land, self.h_initial)
         self._used = False
@@ -161,7 +162,7 @@ class OilTransport(RingSlave):
         drive, used = hybrid_flow.drive_for(
             self.land, self.weights, self.predictor, flows, self.oil, self.T_oil, self.a_p,
             self.mdot_supply, x(self.phi_supply), x(self.phi_gap1), x(self.phi_gap2),
-            self.gap_width1, 1.0 - self.lift2 / self.clearance2)
+            self.gap_width1, 1.0 - self.lift2 / self.clearance2, self.fields)
         try:
             self.film = land_oil.step(self.land, self.film, drive, h)
         except ValueError as err:
