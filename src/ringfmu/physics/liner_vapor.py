@@ -191,11 +191,16 @@ class VaporLiner:
     def dz(self) -> float:
         return float(self.z[1] - self.z[0])
 
+    @property
+    def n_dry(self) -> int:
+        """Nodes of the dry region (the first ones: z grows down)."""
+        return int(np.count_nonzero(self.dry))
+
 
 @dataclass
 class VaporState:
     """Species masses per area: below (n_z, n_s) uniform around the bore, dry
-    (n_phi, n_z, n_s); accounts per species [kg]: laid by the rings, taken back by them,
+    (n_phi, n_dry, n_s) on the dry region's nodes; accounts per species [kg]: laid by the rings, taken back by them,
     evaporated below and in the dry region."""
 
     below: np.ndarray
@@ -216,7 +221,7 @@ def make_liner(stroke, z_ocr_tdc, T_top, T_bottom, circumference, n_z=80, n_phi=
 def initial_vapor_state(liner: VaporLiner, n_species: int) -> VaporState:
     z = np.zeros(n_species)
     return VaporState(np.zeros((liner.z.size, n_species)),
-                      np.zeros((liner.n_phi, liner.z.size, n_species)), z.copy(), z.copy(),
+                      np.zeros((liner.n_phi, liner.n_dry, n_species)), z.copy(), z.copy(),
                       z.copy(), z.copy())
 
 
@@ -253,7 +258,8 @@ def vapor_step(liner: VaporLiner, state: VaporState, species, fresh, h_below, h_
         laid += new.sum(axis=0) * area_z
         below[swept] = new
     # the top ring passes [lo, hi]: in the dry region it leaves oil only in its gap vortex
-    swept_dry = (liner.z >= lo) & (liner.z < hi) & liner.dry
+    n_dry = liner.n_dry
+    swept_dry = ((liner.z >= lo) & (liner.z < hi))[:n_dry]
     if swept_dry.any() and h_dry > 0.0:
         phi = (np.arange(liner.n_phi) + 0.5) * 360.0 / liner.n_phi
         in_vortex = np.abs((phi - phi_vortex + 180.0) % 360.0 - 180.0) <= 0.5 * vortex_width
@@ -265,7 +271,6 @@ def vapor_step(liner: VaporLiner, state: VaporState, species, fresh, h_below, h_
     # open to the cylinder gas: the nodes above the top ring (z grows down: a prefix),
     # below the dry region and in it
     n_open = int(np.searchsorted(liner.z, x_now))
-    n_dry = int(np.count_nonzero(liner.dry))
     coefficients, M = _node_coefficients(tuple(species), liner.T.tobytes())
     h_over_p = h_gas / p_gas
     out_b = _removed(below[n_dry:n_open], coefficients[n_dry:n_open], M, h_over_p, dt)
