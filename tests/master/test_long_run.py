@@ -48,15 +48,23 @@ def test_periodic_replay_gives_the_oil_of_full_stepping(fmu_dir):
         _last(full, "OilTransport.m_supplied@end"), rel=1e-12)
 
 
-def test_a_cycle_replayed_at_the_slow_step_equals_replay_step_by_step(fmu_dir, monkeypatch):
+@pytest.mark.parametrize("slow, checked", [
+    (("OilTransport", "LinerVaporization"), False),
+    # the cylinder stepped slowly feeds the gas network: replay is checked
+    (("EngineCycle", "OilTransport", "LinerVaporization"), True)])
+def test_a_cycle_replayed_at_the_slow_step_equals_replay_step_by_step(fmu_dir, monkeypatch, slow,
+                                                                      checked):
     """The slow units get the same inputs (the same means, summed in the same order);
     the cycle means of their outputs agree up to round-off."""
-    sc = _scenario(replay=True, periodic_tol=5e-3, check_every=3, slow_step_deg=6.0)
+    sc = _scenario(replay=True, periodic_tol=5e-3, check_every=3, slow_step_deg=6.0, slow_units=slow)
     whole = cosim.run(sc, fmu_dir=fmu_dir, cycles=8, progress=False, trace_cycles=1)
     monkeypatch.setattr(cosim.Master, "can_replay_cycle", lambda self: False)
     stepped = cosim.run(sc, fmu_dir=fmu_dir, cycles=8, progress=False, trace_cycles=1)
     assert whole["events"] == stepped["events"]
-    assert sum(text.startswith("replay") for _, text in whole["events"]) >= 2  # and a check
+    texts = [text for _, text in whole["events"]]
+    assert texts[0].startswith("replay")
+    assert any(t.startswith("check") for t in texts) == checked
+    assert ("no checks" in texts[0]) != checked
     for a, b in zip(whole["cycles"], stepped["cycles"]):
         assert a.keys() == b.keys()
         for key in a:

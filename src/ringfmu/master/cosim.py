@@ -13,7 +13,9 @@ Multi-rate and periodic replay (the long-run settings of a scenario's ``[run]``)
   to each signal's largest magnitude),
   the fast units stop and that cycle is replayed to the slow units; every
   ``check_every`` cycles the fast units run one more cycle and replay goes on only if it
-  still repeats.  The switches are reported (``events``).
+  still repeats (when the slow units feed any fast unit; if not, the stopped fast units
+  take no input that could change and a check would only step on from where they
+  stopped).  The switches are reported (``events``).
 
 ``iterations`` > 1: per step, the feedback loop (the units between the first one fed back
 and the last one feeding back) is repeated from saved FMU states until the fed-back
@@ -229,6 +231,10 @@ class Master:
         slow_names = {u.name for u in self.slow}
         self.handover = sorted({key for u in self.slow for key, _ in self.inputs[u.name]
                                 if key[0] not in slow_names})
+        # replay is checked only if the slow units feed the fast ones; else the stopped
+        # fast units are a closed system and would just go on from where they stopped
+        self.fed_back = any(s.name in slow_names and d.name not in slow_names
+                            for s, _, d, _ in self.links)
         self.state = MasterState()
 
     # --- FMI plumbing -------------------------------------------------------------
@@ -420,7 +426,7 @@ class Master:
             return
         if st.replaying:
             st.since_check += 1
-            if st.since_check >= sc.check_every:  # run the fast units one more cycle
+            if self.fed_back and st.since_check >= sc.check_every:  # run the fast units one more cycle
                 st.replaying, st.since_check = False, 0
                 st.previous, st.this_cycle = st.reference, []
                 st.events.append((st.cycle, "check: fast units stepped for one cycle"))
@@ -430,7 +436,9 @@ class Master:
             if diff <= sc.periodic_tol:
                 st.replaying, st.reference, st.since_check = True, st.this_cycle, 0
                 st.events.append((st.cycle, f"replay: fast units periodic (difference {diff:.2e} "
-                                            f"<= {sc.periodic_tol:g})"))
+                                            f"<= {sc.periodic_tol:g})" + (
+                                                "" if self.fed_back else
+                                                "; no checks: the slow units feed no fast unit")))
             elif st.events and st.events[-1][1].startswith("check"):
                 st.events.append((st.cycle, f"stepping: fast units changed by {diff:.2e}"))
         st.previous, st.this_cycle = st.this_cycle, []
