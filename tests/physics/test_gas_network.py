@@ -191,3 +191,33 @@ def test_ring_lift_moves_volume_between_the_lands_and_opens_the_lower_flank(cycl
         peaks.append(peak)
     assert peaks[1] > 1.5 * peaks[0]
     assert peaks[2] == pytest.approx(peaks[0], rel=0.05)
+
+
+def test_compiled_integrator_takes_the_steps_of_the_python_one(cycle):
+    """The isothermal step (stiff_kernel) and stiff.integrate on the same right-hand side:
+    the same substeps and stages, so the same masses up to round-off, over steps that
+    include combustion and a lifted ring."""
+    from ringfmu.physics import stiff
+
+    net = gn.GasNetwork(PACK)
+    state = gn.NetworkState(1e5 * net.V / (gn.R_GAS * net.temperatures(T_LAND)))
+    H = np.radians(2.0) / OMEGA
+    p_prev = cycle.state(0.0)[0]
+    for i in range(1, 361):
+        p, T = cycle.state(2.0 * i)[:2]
+        lift = np.array([5e-6, 0.0, 0.0]) if 360 < 2 * i < 400 else np.zeros(3)
+        bc = gn.Boundary(p_prev, p, T, 1e5, T_LAND, lift, np.zeros(3))
+        fixed, V = net.fixed_areas(bc), net.volumes(bc.lift)
+
+        def rhs(m, s):
+            dm, mdot = net.rhs(m, bc, s, fixed, V)
+            return dm, np.array([mdot[0], mdot @ net._into_cc])
+
+        atol = net.ATOL_PA * V / (gn.R_GAS * net.temperatures(T_LAND))
+        m, q, h = stiff.integrate(rhs, state.m, H, state.h_sub, atol, net.RTOL)
+        new = net.step(state, H, bc)
+        np.testing.assert_allclose(new.m, m, rtol=1e-10)
+        np.testing.assert_allclose([new.m_from_cyl, new.m_to_cc],
+                                   [state.m_from_cyl + q[0], state.m_to_cc + q[1]], rtol=1e-10)
+        assert new.h_sub == pytest.approx(h, rel=1e-6)  # from an error estimate of differences
+        state, p_prev = new, p

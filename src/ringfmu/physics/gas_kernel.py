@@ -1,8 +1,10 @@
 """Compiled kernel of the gas network's orifice flows (:meth:`ringfmu.physics.
 gas_network.GasNetwork.flows`): vessel pressures, flank residual areas (seed 001 Eq. 3)
-and the signed orifice flows (seed 001 Eq. 1, :mod:`.orifice`).  The implicit
-integrator evaluates them some hundred times per step; as numpy calls on eleven
-orifices each evaluation cost some 40 us, almost all of it call overhead.
+and the signed orifice flows (seed 001 Eq. 1, :mod:`.orifice`), and the isothermal
+vessels' mass balance integrated over a step by the compiled SDIRK2 of
+:mod:`.stiff_kernel`.  The implicit integrator evaluates the flows some hundred times
+per step; as numpy calls on eleven orifices each evaluation cost some 40 us, almost all
+of it call overhead.
 """
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ import numpy as np
 from numba import njit
 
 from .orifice import R_GAS, signed_flow
+from .stiff_kernel import sdirk_for
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -43,3 +46,26 @@ def flows(m, T, V, p_cyl, p_cc, T_cyl, fixed, residual0, eps_over_ref, kappa, fr
         a, b = frm[j], to[j]
         mdot[j] = signed_flow(area[j], p[a], T_all[a], p[b], T_all[b], kappa)
     return mdot
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def mass_rhs(m, s, args):
+    """d m / dt of isothermal vessels at the fraction s of the step, and the quadratures
+    (mass from the cylinder, into the crankcase); args: (T, V, p_cyl at the step's start
+    and end, then :func:`flows`' arguments from p_cc on, the incidence matrix, the
+    orifices into the crankcase)."""
+    (T, V, p_cyl0, p_cyl1, p_cc, T_cyl, fixed, residual0, eps_over_ref, kappa, frm, to, above,
+     below, upper, lower, inc, into_cc) = args
+    # Newton trial states may leave the physical range; the integrator rejects them
+    mdot = flows(np.maximum(m, 1e-30), T, V, p_cyl0 + (p_cyl1 - p_cyl0) * s, p_cc, T_cyl, fixed,
+                 residual0, eps_over_ref, kappa, frm, to, above, below, upper, lower)
+    dm = np.zeros(m.shape[0])
+    into = 0.0
+    for j in range(mdot.shape[0]):
+        for k in range(m.shape[0]):
+            dm[k] += inc[k, j] * mdot[j]
+        into += mdot[j] * into_cc[j]
+    return dm, np.array([mdot[0], into])
+
+
+integrate_masses = sdirk_for(mass_rhs)

@@ -29,7 +29,8 @@ the ring at the mean of its groove's piston temperature and the liner temperatur
 
 Integration: the network is stiff (volumes of 1e-7 m^3, pressure ratios near 200).
 Each communication step is integrated by the adaptive L-stable SDIRK2 of
-:mod:`ringfmu.physics.stiff`; the cumulated flows from the cylinder and into the
+:mod:`ringfmu.physics.stiff` (compiled with the isothermal vessels' balance:
+:mod:`ringfmu.physics.stiff_kernel`); the cumulated flows from the cylinder and into the
 crankcase are integrated by the same stages, so the gas mass balance closes to
 rounding error.
 """
@@ -56,6 +57,7 @@ RING_SIDES = ((0, 1, 2), (2, 3, 4), (4, 5, CC))
 _ABOVE = np.array([a for a, _, _ in RING_SIDES])
 _BELOW = np.array([c for _, _, c in RING_SIDES])
 P_RESIDUAL_REF = 50e5  # the "50" of seed 001 Eq. 3, read as bar
+MAX_SUBSTEPS = 20000  # of the integrator in one step (as stiff.integrate)
 
 
 @dataclass(frozen=True)
@@ -418,13 +420,18 @@ class GasNetwork:
         if state.U is not None:
             return self._step_energy(state, H, bc, fixed, V)
 
-        def rhs(m, s):
-            dm, mdot = self.rhs(m, bc, s, fixed, V)
-            return dm, np.array([mdot[0], mdot @ self._into_cc])
-
+        T = self.temperatures(bc.T_land)
+        g = self.geom
+        args = (T, np.asarray(V, dtype=float), float(bc.p_cyl0), float(bc.p_cyl1), float(bc.p_cc),
+                float(bc.T_cyl), fixed, self._residual0, g.f_eps / P_RESIDUAL_REF, float(g.kappa),
+                _FROM, _TO, _ABOVE, _BELOW, _UPPER, _LOWER, self._inc, self._into_cc)
         # absolute tolerance: the mass of each vessel at ATOL_PA
-        atol = self.ATOL_PA * V / (R_GAS * self.temperatures(bc.T_land))
-        m, q, h = stiff.integrate(rhs, state.m, H, state.h_sub, atol, self.RTOL)
+        atol = self.ATOL_PA * V / (R_GAS * T)
+        status, m, q, h = gas_kernel.integrate_masses(np.asarray(state.m, dtype=float), float(H),
+                                                      float(state.h_sub), atol, self.RTOL,
+                                                      MAX_SUBSTEPS, args)
+        if status != 0:
+            raise RuntimeError(f"stiff integrator: more than {MAX_SUBSTEPS} substeps in one step")
         return NetworkState(m, state.m_from_cyl + q[0], state.m_to_cc + q[1], h)
 
     def _step_energy(self, state, H, bc, fixed, V):
