@@ -26,6 +26,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import curve_fit
 
+from . import vapor_kernel
+
 M_AIR = 28.96  # [g/mol]
 V_AIR = 19.7  # Fuller diffusion volume of air [-]
 _FULLER = {"C": 15.9, "H": 2.31, "O": 6.11, "N": 4.54, "S": 22.9}
@@ -247,42 +249,21 @@ def vapor_step(liner: VaporLiner, state: VaporState, species, fresh, h_below, h_
         Woschni coefficient [W/(m^2 K)] and cylinder pressure [Pa].
     """
     lo, hi = min(x_prev, x_now), max(x_prev, x_now)
-    below, dry = state.below.copy(), state.dry.copy()
-    laid, taken = state.laid.copy(), state.taken.copy()
-    area_z = liner.circumference * liner.dz
-    # the oil control ring passes [lo + z_ocr, hi + z_ocr]: fresh film below the dry region
-    swept = (liner.z >= lo + z_ocr) & (liner.z < hi + z_ocr) & ~liner.dry
-    if swept.any():
-        new = h_below[swept, None] * fresh[None, :]
-        taken += below[swept].sum(axis=0) * area_z
-        laid += new.sum(axis=0) * area_z
-        below[swept] = new
-    # the top ring passes [lo, hi]: in the dry region it leaves oil only in its gap vortex
-    n_dry = liner.n_dry
-    swept_dry = ((liner.z >= lo) & (liner.z < hi))[:n_dry]
-    if swept_dry.any() and h_dry > 0.0:
-        phi = (np.arange(liner.n_phi) + 0.5) * 360.0 / liner.n_phi
-        in_vortex = np.abs((phi - phi_vortex + 180.0) % 360.0 - 180.0) <= 0.5 * vortex_width
-        cells = in_vortex[:, None] & swept_dry[None, :]
-        sector_area = area_z / liner.n_phi
-        taken += dry[cells].sum(axis=0) * sector_area
-        dry[cells] = h_dry * fresh
-        laid += cells.sum() * h_dry * fresh * sector_area
-    # open to the cylinder gas: the nodes above the top ring (z grows down: a prefix),
-    # below the dry region and in it
-    n_open = int(np.searchsorted(liner.z, x_now))
+    new = VaporState(state.below.copy(), state.dry.copy(), state.laid.copy(), state.taken.copy(),
+                     state.evap_below.copy(), state.evap_dry.copy())
+    phi = (np.arange(liner.n_phi) + 0.5) * 360.0 / liner.n_phi
+    in_vortex = np.abs((phi - phi_vortex + 180.0) % 360.0 - 180.0) <= 0.5 * vortex_width
     coefficients, M = _node_coefficients(tuple(species), liner.T.tobytes())
-    h_over_p = h_gas / p_gas
-    out_b = _removed(below[n_dry:n_open], coefficients[n_dry:n_open], M, h_over_p, dt)
-    below[n_dry:n_open] -= out_b
-    n = min(n_open, n_dry)
-    out_d = _removed(dry[:, :n], coefficients[None, :n], M, h_over_p, dt)
-    dry[:, :n] -= out_d
-    return VaporState(below, dry, laid, taken, state.evap_below + out_b.sum(axis=0) * area_z,
-                      state.evap_dry + out_d.sum(axis=(0, 1)) * area_z / liner.n_phi)
+    # open to the cylinder gas: the nodes above the top ring (z grows down: a prefix)
+    n_open = int(np.searchsorted(liner.z, x_now))
+    vapor_kernel.advance(new.below, new.dry, new.laid, new.taken, new.evap_below, new.evap_dry,
+                         liner.z, liner.n_dry, n_open, np.asarray(fresh, dtype=float),
+                         np.asarray(h_below, dtype=float), float(h_dry), lo, hi, float(z_ocr),
+                         in_vortex, coefficients, M, h_gas / p_gas * dt,
+                         liner.circumference * liner.dz)
+    return new
 
 
 def film_mass(liner: VaporLiner, state: VaporState) -> np.ndarray:
     """Oil on the liner per species [kg]."""
-    area_z = liner.circumference * liner.dz
-    return state.below.sum(axis=0) * area_z + state.dry.sum(axis=(0, 1)) * area_z / liner.n_phi
+    return vapor_kernel.film_mass(state.below, state.dry, liner.circumference * liner.dz)

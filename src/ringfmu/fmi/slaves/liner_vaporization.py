@@ -156,20 +156,21 @@ class LinerVaporization(RingSlave):
         return float(woschni.heat_transfer_coefficient(self.bore, self.p_cyl, self.T_gas, self.w_gas))
 
     def compute_outputs(self):
+        # a few species: plain floats (numpy calls on six values cost more than their sums)
         st = self.state
-        below, dry = self._rates.sum(axis=1)
-        self.mdot_vap_below, self.mdot_vap_dry = float(below), float(dry)
-        self.mdot_vap = float(below + dry)
-        per = self._rates.sum(axis=0)
+        below, dry = self._rates.tolist()
+        self.mdot_vap_below, self.mdot_vap_dry = sum(below), sum(dry)
+        self.mdot_vap = self.mdot_vap_below + self.mdot_vap_dry
+        per = [b + d for b, d in zip(below, dry)]
         for k in range(1, N_SPECIES + 1):
-            setattr(self, f"mdot_vap{k}", float(per[k - 1]) if k <= per.size else 0.0)
+            setattr(self, f"mdot_vap{k}", per[k - 1] if k <= len(per) else 0.0)
         self.mdot_vap_cycle = float(self._cycle[2])
-        evap = st.evap_below + st.evap_dry
-        film = lv.film_mass(self.liner, st)
-        self.m_vap, self.m_film = float(evap.sum()), float(film.sum())
-        self.m_balance = float((film + evap + st.taken - st.laid).sum())
-        node = int(np.argmax(~self.liner.dry))  # first node below the dry region
-        m = st.below[node]
-        y = m / m.sum() if m.sum() > 0 else np.zeros_like(m)
+        evap = (st.evap_below + st.evap_dry).tolist()
+        film = lv.film_mass(self.liner, st).tolist()
+        self.m_vap, self.m_film = sum(evap), sum(film)
+        self.m_balance = sum(f + e + t - l for f, e, t, l in zip(film, evap, st.taken.tolist(),
+                                                                  st.laid.tolist()))
+        m = st.below[self.liner.n_dry].tolist()  # the first node below the dry region
+        total = sum(m)
         for k in range(1, N_SPECIES + 1):
-            setattr(self, f"y_ocr{k}", float(y[k - 1]) if k <= y.size else 0.0)
+            setattr(self, f"y_ocr{k}", m[k - 1] / total if k <= len(m) and total > 0 else 0.0)
