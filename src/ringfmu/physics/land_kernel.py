@@ -144,3 +144,36 @@ def face_flows(weights, Qc, Q_top, Q_in, i_in, storage, dx, dy):
             running += (Fx - weights[j] * right) - storage  # in through face i, out through i+1
             qy[j + 1, i] = (top + running) / dx
     return qx, qy
+
+
+@njit(cache=True, nogil=True)
+def peaks(h, H_c):
+    """Largest film [m] and largest share of the channel depth it fills [-], one pass."""
+    h_max = beta = 0.0
+    for j in range(h.shape[0]):
+        for i in range(h.shape[1]):
+            h_max = max(h_max, h[j, i])
+            beta = max(beta, h[j, i] / H_c[j])
+    return h_max, beta
+
+
+@njit(cache=True, nogil=True)
+def summary(h, starts, widths, half):
+    """(sum, max, sector means (2, n_sectors)) of the film h (ny, nx): the sectors' columns
+    start at ``starts`` and span ``widths``, the rows above ``half`` and from it."""
+    ny, nx = h.shape
+    means = np.zeros((2, starts.shape[0]))
+    total = top = 0.0
+    for j in range(ny):
+        row = 0 if j < half else 1
+        for s in range(starts.shape[0]):
+            part = 0.0
+            for i in range(starts[s], starts[s] + widths[s]):
+                part += h[j, i]
+                top = max(top, h[j, i])
+            means[row, s] += part
+            total += part
+    for s in range(starts.shape[0]):
+        means[0, s] /= widths[s] * half
+        means[1, s] /= widths[s] * (ny - half)
+    return total, top, means

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -64,13 +65,22 @@ class Land:
         return self.section.height / self.ny
 
     def rows(self) -> tuple[np.ndarray, np.ndarray]:
-        """Channel depth at the row centres (ny,) and at the y faces (ny + 1,) [m]."""
-        y = np.arange(self.ny + 1) * self.dy
-        return self.section.depth(y[:-1] + 0.5 * self.dy), self.section.depth(y)
+        """Channel depth at the row centres (ny,) and at the y faces (ny + 1,) [m]
+        (read-only: computed once per land)."""
+        return _rows(self)
 
     def cell(self, x: float) -> int:
         """Column holding circumferential position x [m]."""
-        return int(np.floor(np.mod(x, self.circumference) / self.dx)) % self.nx
+        return int(math.floor((x % self.circumference) / self.dx)) % self.nx
+
+
+@lru_cache(maxsize=16)
+def _rows(land: Land):
+    y = np.arange(land.ny + 1) * land.dy
+    out = land.section.depth(y[:-1] + 0.5 * land.dy), land.section.depth(y)
+    for a in out:
+        a.setflags(write=False)
+    return out
 
 
 @dataclass
@@ -81,6 +91,11 @@ class GasField:
 
     qx: np.ndarray
     qy: np.ndarray
+
+    @cached_property
+    def peaks(self) -> tuple[float, float]:
+        """Largest |qx| and |qy| [m^2/s] (read once the field is complete)."""
+        return float(np.abs(self.qx).max()), float(np.abs(self.qy).max())
 
 
 def row_weights(land: Land) -> np.ndarray:
@@ -151,9 +166,10 @@ def volume(land: Land, state: FilmState) -> float:
     return float(state.h.sum()) * land.dx * land.dy
 
 
-def balance(land: Land, state: FilmState) -> float:
-    """Land + LOC + released - supplied - initial: zero up to round-off [m^3]."""
-    return (volume(land, state) + state.loc + state.released_gap + state.released_groove
+def balance(land: Land, state: FilmState, on_land: float | None = None) -> float:
+    """Land + LOC + released - supplied - initial: zero up to round-off [m^3]
+    (``on_land``: the volume on the land, when already summed)."""
+    return ((volume(land, state) if on_land is None else on_land) + state.loc + state.released_gap + state.released_groove
             - state.supplied - state.initial)
 
 
@@ -190,8 +206,10 @@ def step(land: Land, state: FilmState, drive: Drive, dt: float) -> FilmState:
     cell's outflow is capped at its content, and h is updated from the flux divergence."""
     H_c, H_f = land.rows()
     h = state.h.copy()
-    _check_not_flooded(h, H_c)
-    n_sub = _substeps(land, h, drive, H_c, dt)
+    h_max, beta = land_kernel.peaks(h, H_c)
+    if beta >= BETA_MAX:
+        _check_not_flooded(h, H_c)
+    n_sub = _substeps(land, h_max, beta, drive, dt)
     status, *_, supplied, loc, gap, groove = land_kernel.advance(
         h, np.ascontiguousarray(drive.gas.qx, dtype=float),
         np.ascontiguousarray(drive.gas.qy, dtype=float), H_c, H_f, drive.mu_ratio, drive.nu_oil,
@@ -217,13 +235,15 @@ def _check_not_flooded(h, H_c):
                          f"seed 000 Eq. 15); valid: h < {BETA_MAX * H_c[j]:g} m")
 
 
-def _substeps(land, h, drive, H_c, dt):
-    h_max = max(float(h.max()), 1e-7)
-    beta = min(float((h / H_c[:, None]).max()), BETA_MAX)
+def _substeps(land, h_max, beta, drive, dt):
+    """CFL sub-steps for the film's largest thickness h_max and depth share beta."""
+    h_max = max(h_max, 1e-7)
+    beta = min(beta, BETA_MAX)
     c = shear_factor(beta, 1.0, drive.mu_ratio)
     gas_speed = 4.0 * c / h_max  # d(q_oil)/dh per unit gas flow, beta^2 growth with margin
-    sx = gas_speed * np.abs(drive.gas.qx).max()
-    sy = gas_speed * np.abs(drive.gas.qy).max() + abs(drive.a_p) * h_max ** 2 / drive.nu_oil
+    qx_max, qy_max = drive.gas.peaks
+    sx = gas_speed * qx_max
+    sy = gas_speed * qy_max + abs(drive.a_p) * h_max ** 2 / drive.nu_oil
     rate = sx / land.dx + sy / land.dy
     n = max(1, int(math.ceil(dt * rate / 0.45)))
     if n > MAX_SUBSTEPS:

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ... import MODELS
-from ...physics import hybrid_flow, land_oil
+from ...physics import hybrid_flow, land_kernel, land_oil
 from ...physics.land_gas import CrossSection
 from ..interface import FmiError, input_, output, parameter
 from ..slave import RingSlave
@@ -176,17 +176,17 @@ class OilTransport(RingSlave):
             float(rates[1]), float(rates[2]), float(rates[3]))
         self.mdot_release, self.mdot_supplied = float(rates[2] + rates[3]), float(rates[0])
         f = self.film
-        self.m_oil_land2 = land_oil.volume(self.land, f) * rho
+        starts, widths = self._sectors
+        total, top, means = land_kernel.summary(f.h, starts, widths, self.land.ny // 2)
+        volume = total * self.land.dx * self.land.dy
+        self.m_oil_land2 = volume * rho
         self.m_loc, self.m_supplied = f.loc * rho, f.supplied * rho
         self.m_released = (f.released_gap + f.released_groove) * rho
-        self.m_balance = land_oil.balance(self.land, f) * rho
+        self.m_balance = land_oil.balance(self.land, f, volume) * rho
         mean_supply = self.m_supplied / f.time if f.time > 0 else 0.0
         self.residence_time = self.m_oil_land2 / mean_supply if mean_supply > 0 else 0.0
-        self.h_max, self.h_mean = float(f.h.max()), float(f.h.mean())
+        self.h_max, self.h_mean = top, total / f.h.size
         self.predictor_active = bool(self._used)
-        starts, widths = self._sectors
-        half = self.land.ny // 2
-        for names, rows in zip(_SECTOR_NAMES, (f.h[:half], f.h[half:])):
-            means = np.add.reduceat(rows.sum(axis=0), starts) / (widths * len(rows))
-            for name, v in zip(names, means.tolist()):
+        for names, row in zip(_SECTOR_NAMES, means.tolist()):
+            for name, v in zip(names, row):
                 setattr(self, name, v)
