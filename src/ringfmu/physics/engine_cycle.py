@@ -22,6 +22,7 @@ sees (a few bar against tens of bar), and it keeps the trace C1-smooth.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -292,6 +293,7 @@ def heat_for_peak_pressure(geom, s: WiebeSettings, p_max_target: float) -> float
     q_fuel : float
         Heat released per cycle [J].
     """
+    @lru_cache(maxsize=None)  # brentq asks again for the bracket's ends
     def excess(q):
         return wiebe_cycle(geom, s, q).p_max - p_max_target
 
@@ -300,14 +302,12 @@ def heat_for_peak_pressure(geom, s: WiebeSettings, p_max_target: float) -> float
         raise ValueError(f"p_max_target = {p_max_target:g} Pa must exceed the motored peak "
                          f"pressure {p_motored:g} Pa of this operating point")
     q_max = stoichiometric_heat(geom, s)
-    q_hi = min(1.0, q_max)
-    while excess(q_hi) < 0.0:
-        if q_hi >= q_max:
-            raise ValueError(f"p_max_target = {p_max_target:g} Pa is not reachable: it needs more "
-                             f"heat than the trapped air can release at stoichiometry "
-                             f"({q_max:g} J per cycle)")
-        q_hi = min(2.0 * q_hi, q_max)
-    return brentq(excess, 0.0, q_hi, xtol=1e-6 * q_hi, rtol=1e-10)
+    if excess(q_max) < 0.0:
+        raise ValueError(f"p_max_target = {p_max_target:g} Pa is not reachable: it needs more "
+                         f"heat than the trapped air can release at stoichiometry "
+                         f"({q_max:g} J per cycle)")
+    # the peak grows smoothly with the heat: from the whole bracket in some eight cycles
+    return brentq(excess, 0.0, q_max, xtol=1e-9 * q_max, rtol=1e-10)
 
 
 def check_trace(theta, p, T, max_gap_deg=10.0) -> list[str]:

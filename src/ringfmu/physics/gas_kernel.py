@@ -68,4 +68,14 @@ def mass_rhs(m, s, args):
     return dm, np.array([mdot[0], into])
 
 
-integrate_masses = sdirk_for(mass_rhs)
+_integrate = sdirk_for(mass_rhs)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def integrate_masses(m0, H, h0, atol, rtol, max_substeps, args):
+    """One step of the isothermal vessels (``stiff_kernel.sdirk_for`` of :func:`mass_rhs`).
+
+    Called from Python through this module-level function: numba's disk cache keys a
+    closure on its pickled cells, which differ from process to process, so the factory's
+    function is cached only as part of a caller without closure."""
+    return _integrate(m0, H, h0, atol, rtol, max_substeps, args)

@@ -51,53 +51,11 @@ def _solve(LU, piv, b):
 
 def sdirk_for(rhs):
     """``integrate(y0, H, h0, atol, rtol, max_substeps, args) -> (status, y, q, h)`` for
-    the compiled ``rhs(y, s, args) -> (dydt, q)``; status OK or TOO_MANY (substeps)."""
-
-    def substep(y0, s0, ds, h, atol, rtol, args):
-        n = y0.shape[0]
-        f0, q0 = rhs(y0, s0, args)
-        M = np.eye(n)
-        for k in range(n):
-            dy = 1e-7 * max(abs(y0[k]), atol[k])
-            yk = y0.copy()
-            yk[k] += dy
-            fk = rhs(yk, s0, args)[0]
-            for i in range(n):
-                M[i, k] -= h * GAMMA * ((fk[i] - f0[i]) / dy)
-        LU, piv = _lu(M)
-        ks = np.empty((2, n))
-        qs = np.empty((2, q0.shape[0]))
-        base, guess = y0, f0
-        for stage in range(2):
-            s = s0 + (GAMMA if stage == 0 else 1.0) * ds
-            Y = base + h * GAMMA * guess
-            converged = False
-            for _ in range(8):
-                G = Y - base - h * GAMMA * rhs(Y, s, args)[0]
-                if not np.all(np.isfinite(G)):
-                    return False, y0, q0, 0.0
-                dY = _solve(LU, piv, -G)
-                Y = Y + dY
-                if np.all(np.abs(dY) <= 1e-3 * (atol + rtol * np.abs(Y))):
-                    converged = True
-                    break
-            if not converged or np.any(Y < 0.0):
-                return False, y0, q0, 0.0
-            k, qk = rhs(Y, s, args)
-            ks[stage], qs[stage] = k, qk
-            base, guess = y0 + h * (1.0 - GAMMA) * k, k
-        y = y0 + h * (B[0] * ks[0] + B[1] * ks[1])
-        if np.any(y < 0.0):
-            return False, y0, q0, 0.0
-        err = h * (1.0 - GAMMA) * (ks[0] - ks[1])
-        return True, y, h * (B[0] * qs[0] + B[1] * qs[1]), np.max(np.abs(err) / (atol + rtol * np.abs(y)))
-
-    origin = rhs.py_func  # numba's disk cache keys on the qualified name: one per rhs
-    tag = f"{origin.__module__.rsplit('.', 1)[-1]}{origin.__name__}"
-    substep.__name__ = substep.__qualname__ = f"sdirk_substep_of_{tag}"
-    substep_c = njit(**_JIT)(substep)
+    the compiled ``rhs(y, s, args) -> (dydt, q)``; status OK or TOO_MANY (substeps).
+    Call it from a compiled module-level function (see ``gas_kernel.integrate_masses``)."""
 
     def integrate(y0, H, h0, atol, rtol, max_substeps, args):
+        n = y0.shape[0]
         y = y0.copy()
         q = rhs(y, 1.0, args)[1] * 0.0
         t = 0.0
@@ -106,15 +64,56 @@ def sdirk_for(rhs):
             if t >= H * (1.0 - 1e-12):
                 return OK, y, q, h
             h = min(h, H - t)
-            ok, y_new, dq, err = substep_c(y, t / H, h / H, h, atol, rtol, args)
-            if not ok:
+            # one substep (stiff._substep): accepted with its error norm, or retried
+            s0, ds = t / H, h / H
+            f0, q0 = rhs(y, s0, args)
+            M = np.eye(n)
+            for k in range(n):
+                dy = 1e-7 * max(abs(y[k]), atol[k])
+                yk = y.copy()
+                yk[k] += dy
+                fk = rhs(yk, s0, args)[0]
+                for i in range(n):
+                    M[i, k] -= h * GAMMA * ((fk[i] - f0[i]) / dy)
+            LU, piv = _lu(M)
+            ks = np.empty((2, n))
+            qs = np.empty((2, q0.shape[0]))
+            base, guess = y, f0
+            failed = False
+            for stage in range(2):
+                s = s0 + (GAMMA if stage == 0 else 1.0) * ds
+                Y = base + h * GAMMA * guess
+                converged = False
+                for _ in range(8):
+                    G = Y - base - h * GAMMA * rhs(Y, s, args)[0]
+                    if not np.all(np.isfinite(G)):
+                        break
+                    dY = _solve(LU, piv, -G)
+                    Y = Y + dY
+                    if np.all(np.abs(dY) <= 1e-3 * (atol + rtol * np.abs(Y))):
+                        converged = True
+                        break
+                if not converged or np.any(Y < 0.0):
+                    failed = True
+                    break
+                k_, qk = rhs(Y, s, args)
+                ks[stage], qs[stage] = k_, qk
+                base, guess = y + h * (1.0 - GAMMA) * k_, k_
+            if not failed:
+                y_new = y + h * (B[0] * ks[0] + B[1] * ks[1])
+                failed = np.any(y_new < 0.0)
+            if failed:
                 h *= 0.25
                 continue
+            err = np.max(np.abs(h * (1.0 - GAMMA) * (ks[0] - ks[1])) / (atol + rtol * np.abs(y_new)))
             if err <= 1.0:
                 y, t = y_new, t + h
-                q = q + dq
+                q = q + h * (B[0] * qs[0] + B[1] * qs[1])
             h *= min(4.0, max(0.2, 0.9 / math.sqrt(max(err, 1e-10))))
         return TOO_MANY, y, q, h
 
-    integrate.__name__ = integrate.__qualname__ = f"sdirk_integrate_of_{tag}"
+    # numba's disk cache keys on the qualified name: one per rhs
+    origin = rhs.py_func
+    integrate.__name__ = integrate.__qualname__ = (
+        f"sdirk_integrate_of_{origin.__module__.rsplit('.', 1)[-1]}{origin.__name__}")
     return njit(**_JIT)(integrate)
