@@ -17,6 +17,9 @@ TOO_THICK, OVERLOAD = 3, 4  # the load is carried above h_max / exceeds the aspe
 _JIT = dict(cache=True, nogil=True)
 #: below this sliding speed the squeeze film of the approaching ring is resolved [m/s]
 U_SQUEEZE = 1.0
+XTOL = 1e-10  # of log h0: h0 to 1e-10 relative
+SECANT_START = 1e-3  # first secant step in log h0 (the median change per 0.5 deg step: 4e-3)
+SECANT_STEPS = 8
 # parameter vector of one contact
 (_W, _CURV, _OFF, _TAPER, _LOAD, _U, _MU, _PT, _PB, _HIN, _SIG, _ASP, _HPREV, _DT, _SQ, _ALPHA,
  _NF, _NA) = range(18)
@@ -62,7 +65,13 @@ def contact(P, guess, h_max):
     a = b = fa = fb = 0.0
     found = False
     if 0.05 * sigma < guess < h_max:
-        for width in (0.02, 0.3):  # the film changes little over one step: a narrow bracket first
+        # the film changes little over one step: secant steps from the last root, which
+        # converge superlinearly (some five film solves) where Brent must also close its
+        # bracket on the far side; any doubt (a flat or jumping residual) goes to Brent
+        x = _secant(math.log(guess), lo, hi, P)
+        if x == x:  # not NaN: converged; the root is the last point evaluated
+            return _at_last(x, P)
+        for width in (0.02, 0.3):  # a narrow bracket first
             a, b = max(math.log(guess) - width, lo), min(math.log(guess) + width, hi)
             fa, fb = _residual(a, P), _residual(b, P)
             if fa > 0.0 > fb:
@@ -76,14 +85,43 @@ def contact(P, guess, h_max):
         if fa < 0.0:
             return OVERLOAD, 0.0, 0.0, 0.0, nothing
         a, b = lo, hi
-    x = _root(a, b, fa, fb, P, 1e-10, 4.0 * np.finfo(np.float64).eps)  # h0 to 1e-10 relative
-    h0 = math.exp(x)
+    x = _root(a, b, fa, fb, P, XTOL, 4.0 * np.finfo(np.float64).eps)  # h0 to 1e-10 relative
     if x == P[_LAST]:  # the root is the last point evaluated: its film is at hand
-        f = P[_LAST_FILM:_LAST_FILM + 9]
-        return FILM, h0, P[_LAST_WH], P[_LAST_WA], (f[0], f[1], f[2], f[3], f[4], f[5], f[6],
-                                                      f[7], f[8])
+        return _at_last(x, P)
+    h0 = math.exp(x)
     W_h, W_a, film = _parts(h0, P)
     return FILM, h0, W_h, W_a, film
+
+
+@njit(**_JIT)
+def _at_last(x, P):
+    f = P[_LAST_FILM:_LAST_FILM + 9]
+    return FILM, math.exp(x), P[_LAST_WH], P[_LAST_WA], (f[0], f[1], f[2], f[3], f[4], f[5], f[6],
+                                                          f[7], f[8])
+
+
+@njit(**_JIT)
+def _secant(x0, lo, hi, P):
+    """Root of the residual by secant steps from x0 (log h0), staying within 0.3 of it,
+    where the residual falls (as Brent's bracket, carried load above the load below the
+    root): the last point evaluated once a step falls below XTOL (its error: the root
+    is much closer to the next point), else NaN."""
+    start = x0
+    f0 = _residual(x0, P)
+    # the carried load falls as the film thickens: step toward the root
+    x1 = min(max(x0 + (SECANT_START if f0 > 0.0 else -SECANT_START), lo), hi)
+    f1 = _residual(x1, P)
+    for _ in range(SECANT_STEPS):
+        if f1 == f0:
+            break
+        x2 = x1 - f1 * (x1 - x0) / (f1 - f0)
+        if not (lo <= x2 <= hi) or abs(x2 - start) > 0.3:
+            break
+        if abs(x2 - x1) < XTOL:
+            return x1 if (f1 - f0) / (x1 - x0) < 0.0 else math.nan
+        x0, f0 = x1, f1
+        x1, f1 = x2, _residual(x2, P)
+    return math.nan
 
 
 def parameters(width, curvature, offset, taper, load, U_down, mu, p_top, p_bottom, h_in, sigma,
