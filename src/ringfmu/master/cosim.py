@@ -233,6 +233,9 @@ class Master:
                                 if key[0] not in slow_names})
         # replay is checked only if the slow units feed the fast ones; else the stopped
         # fast units are a closed system and would just go on from where they stopped
+        # replay needs fast units to stop (a subsystem of slow units driven by a
+        # recording has none: nothing to replay)
+        self.replays = bool(scenario.replay and self.slow and self.fast)
         self.fed_back = any(s.name in slow_names and d.name not in slow_names
                             for s, _, d, _ in self.links)
         self.state = MasterState()
@@ -346,7 +349,7 @@ class Master:
             self._apply(st.reference[k])
         else:
             self._fast_sweep()
-            if self.sc.replay and self.slow:
+            if self.replays:
                 st.this_cycle.append({u.name: st.arrays[u.name] for u in self.fast})
         for key in self.handover:
             st.slow_sum[key] = st.slow_sum.get(key, 0.0) + st.latest[key]
@@ -421,7 +424,7 @@ class Master:
         st.clock = now
         if self.record and not self.record_whole:
             st.last_recorded, st.recorded = st.recorded, []
-        if not sc.replay or not self.slow:
+        if not self.replays:
             st.this_cycle = []
             return
         if st.replaying:
