@@ -35,6 +35,18 @@ def test_a_resumed_run_equals_the_uninterrupted_one(fmu_dir, tmp_path):
         np.testing.assert_array_equal(resumed["columns"][name], column, err_msg=name)
 
 
+def test_a_run_resumed_while_replaying_equals_the_uninterrupted_one(fmu_dir, tmp_path):
+    """Saved in the replay (its reference cycle with it), resumed, stepped on."""
+    sc = _scenario(replay=True, periodic_tol=5e-3, slow_step_deg=6.0)
+    whole = cosim.run(sc, fmu_dir=fmu_dir, cycles=7, progress=False, trace_cycles=1)
+    saved = tmp_path / "run.pkl"
+    first = cosim.run(sc, fmu_dir=fmu_dir, cycles=5, progress=False, save=saved)
+    assert first["events"] and first["events"][0][0] < 5  # saved while replaying
+    resumed = cosim.run(sc, fmu_dir=fmu_dir, cycles=7, progress=False, resume=saved, trace_cycles=1)
+    assert resumed["cycles"] == whole["cycles"]
+    assert resumed["events"] == whole["events"]
+
+
 def test_periodic_replay_gives_the_oil_of_full_stepping(fmu_dir):
     """Stated tolerance: oil on the land, released and evaporated within 0.5 %."""
     full = cosim.run(_scenario(), fmu_dir=fmu_dir, cycles=6, progress=False)
@@ -54,8 +66,8 @@ def test_periodic_replay_gives_the_oil_of_full_stepping(fmu_dir):
     (("EngineCycle", "OilTransport", "LinerVaporization"), True)])
 def test_a_cycle_replayed_at_the_slow_step_equals_replay_step_by_step(fmu_dir, monkeypatch, slow,
                                                                       checked):
-    """The slow units get the same inputs (the same means, summed in the same order);
-    the cycle means of their outputs agree up to round-off."""
+    """The slow units get the same inputs (the same means, summed in the same order),
+    and the cycle means are summed alike: the same results to the bit."""
     sc = _scenario(replay=True, periodic_tol=5e-3, check_every=3, slow_step_deg=6.0, slow_units=slow)
     whole = cosim.run(sc, fmu_dir=fmu_dir, cycles=8, progress=False, trace_cycles=1)
     monkeypatch.setattr(cosim.Master, "can_replay_cycle", lambda self: False)
@@ -65,13 +77,7 @@ def test_a_cycle_replayed_at_the_slow_step_equals_replay_step_by_step(fmu_dir, m
     assert texts[0].startswith("replay")
     assert any(t.startswith("check") for t in texts) == checked
     assert ("no checks" in texts[0]) != checked
-    for a, b in zip(whole["cycles"], stepped["cycles"]):
-        assert a.keys() == b.keys()
-        for key in a:
-            if key.endswith("@end"):  # the states: the same inputs, the same sequence
-                assert a[key] == b[key], key
-            else:
-                assert a[key] == pytest.approx(b[key], rel=1e-12, abs=1e-300), key
+    assert whole["cycles"] == stepped["cycles"]
     for name, column in whole["columns"].items():
         np.testing.assert_array_equal(stepped["columns"][name], column, err_msg=name)
 

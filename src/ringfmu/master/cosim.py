@@ -228,7 +228,7 @@ class Master:
                      if lag else [])
         # the signals the fast units hand to the slow ones (replayed)
         # (from fast units or from the driver: every coupled input not from a slow unit)
-        slow_names = {u.name for u in self.slow}
+        slow_names = self.slow_names = {u.name for u in self.slow}
         self.handover = sorted({key for u in self.slow for key, _ in self.inputs[u.name]
                                 if key[0] not in slow_names})
         # replay is checked only if the slow units feed the fast ones; else the stopped
@@ -289,11 +289,10 @@ class Master:
     def replay_cycle(self):
         """One replayed cycle with the slow units stepped on the reference cycle's means
         (taken once per reference: the fast units repeat it).  Gives what as many
-        :meth:`advance` calls give (the slow units' cycle means up to round-off), without
-        a master step per fast step."""
+        :meth:`advance` calls give, to the bit, without a master step per fast step."""
         st, plan = self.state, self._plan()
         S = self.slow_every
-        sums = {}
+        st.cycle_sum = dict(plan.fast_sums)
         for j, values in enumerate(plan.inputs):
             for u, (vrs, keys) in zip(self.slow, plan.pushed):
                 fed = values[u.name] + [st.latest[key] for key in keys]
@@ -301,11 +300,8 @@ class Master:
                     u.fmu.setReal(vrs, fed)
                 previous = st.arrays[u.name]
                 self._step(u, self.h * S)
-                total = sums.get(u.name)
-                part = previous * (S - 1) + st.arrays[u.name]
-                sums[u.name] = part if total is None else total + part
+                self._add_slow(u, previous)
         self._apply(plan.end)
-        st.cycle_sum = {**plan.fast_sums, **sums}
         st.cycle_steps = self.steps_per_cycle
         st.step += self.steps_per_cycle
         self._end_of_cycle()
@@ -358,10 +354,14 @@ class Master:
             if self.slow:
                 means = {key: v / st.slow_n for key, v in st.slow_sum.items()}
                 for u in self.slow:
+                    previous = st.arrays[u.name]
                     self._push(u, means, st.latest)
                     self._step(u, self.h * self.slow_every)
+                    self._add_slow(u, previous)
             st.slow_sum, st.slow_n = {}, 0
         for name, values in st.arrays.items():
+            if name in self.slow_names:  # summed at their own step
+                continue
             total = st.cycle_sum.get(name)
             st.cycle_sum[name] = values.copy() if total is None else total + values
         if self.record:
@@ -370,6 +370,15 @@ class Master:
         st.step += 1
         if st.step % self.steps_per_cycle == 0:
             self._end_of_cycle()
+
+    def _add_slow(self, unit, previous):
+        """A slow unit's outputs into the cycle sums for the fast steps of its last step:
+        the ones before it held ``previous``, the last one the new outputs."""
+        st = self.state
+        new = st.arrays[unit.name]
+        part = new.copy() if self.slow_every == 1 else previous * (self.slow_every - 1) + new
+        total = st.cycle_sum.get(unit.name)
+        st.cycle_sum[unit.name] = part if total is None else total + part
 
     def _fast_sweep(self):
         """Gauss-Seidel over the fast units; with ``iterations`` > 1 the feedback loop is

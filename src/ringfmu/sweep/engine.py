@@ -2,8 +2,8 @@
 processes by default (pythonfmu units share their worker's interpreter), or an existing
 cluster by its scheduler address.
 
-The FMU files travel to the workers once (scattered), are written once per worker,
-unpacked once per machine and their instances reused with fmi2Reset (:mod:`.pool`).  Results are
+The FMU files travel to the workers once (scattered), are written and unpacked once
+per machine and their instances reused with fmi2Reset (:mod:`.pool`).  Results are
 stored as they arrive (:mod:`.store`); finished arrangements are never recomputed; a
 failed task is retried (``retries``), then recorded as failed while the rest go on.
 """
@@ -12,6 +12,8 @@ from __future__ import annotations
 import hashlib
 import logging
 import math
+import os
+import shutil
 import tempfile
 from dataclasses import asdict
 from pathlib import Path
@@ -19,6 +21,7 @@ from pathlib import Path
 from tqdm import tqdm
 
 from ..fmi.build import ensure_built
+from ..master.unpacked import cache_root
 from . import pool, report, stages
 from .store import Store
 
@@ -26,12 +29,21 @@ _FILES: dict = {}  # digest of the FMU files -> their paths in this process
 
 
 def _materialize(blobs: dict) -> dict:
-    """The FMU files (name -> bytes) written once per process; name -> path."""
+    """The FMU files (name -> bytes) on this machine; name -> path.  One folder per
+    content beside the unpacked FMUs' cache, shared by the worker processes (each writes
+    into its own temporary folder, the first rename wins), instead of one per process."""
     digest = hashlib.sha256(b"".join(blobs[n] for n in sorted(blobs))).hexdigest()
     if digest not in _FILES:
-        folder = Path(tempfile.mkdtemp(prefix="ringfmu_fmus_"))
-        for name, data in blobs.items():
-            (folder / f"{name}.fmu").write_bytes(data)
+        folder = cache_root().parent / "sweep" / digest[:20]
+        if not folder.is_dir():
+            folder.parent.mkdir(parents=True, exist_ok=True)
+            tmp = Path(tempfile.mkdtemp(prefix=".fmus-", dir=folder.parent))
+            for name, data in blobs.items():
+                (tmp / f"{name}.fmu").write_bytes(data)
+            try:
+                os.rename(tmp, folder)
+            except OSError:  # another worker put it in place first
+                shutil.rmtree(tmp, ignore_errors=True)
         _FILES[digest] = {name: folder / f"{name}.fmu" for name in blobs}
     return _FILES[digest]
 
