@@ -231,14 +231,15 @@ class Master:
         slow_names = self.slow_names = {u.name for u in self.slow}
         self.handover = sorted({key for u in self.slow for key, _ in self.inputs[u.name]
                                 if key[0] not in slow_names})
-        # replay is checked only if the slow units feed the fast ones; else the stopped
-        # fast units are a closed system and would just go on from where they stopped
         # replay needs fast units to stop (a subsystem of slow units driven by a
         # recording has none: nothing to replay)
         self.replays = bool(scenario.replay and self.slow and self.fast)
+        # replay is checked only if the slow units feed the fast ones; else the stopped
+        # fast units are a closed system and would just go on from where they stopped
         self.fed_back = any(s.name in slow_names and d.name not in slow_names
                             for s, _, d, _ in self.links)
         self.state = MasterState()
+        self._replay_plan = (None, None)  # (reference cycle, its _ReplayPlan)
 
     # --- FMI plumbing -------------------------------------------------------------
     def _read(self, unit):
@@ -293,7 +294,7 @@ class Master:
         st, plan = self.state, self._plan()
         S = self.slow_every
         st.cycle_sum = dict(plan.fast_sums)
-        for j, values in enumerate(plan.inputs):
+        for values in plan.inputs:
             for u, (vrs, keys) in zip(self.slow, plan.pushed):
                 fed = values[u.name] + [st.latest[key] for key in keys]
                 if fed:
@@ -311,7 +312,7 @@ class Master:
         handover signals, summed in the order of :meth:`advance`), and the fast units'
         cycle sums and last outputs."""
         st = self.state
-        if getattr(self, "_replay_plan", (None,))[0] is not st.reference:
+        if self._replay_plan[0] is not st.reference:
             S = self.slow_every
             handover = set(self.handover)
             inputs = []

@@ -169,8 +169,9 @@ def volume(land: Land, state: FilmState) -> float:
 def balance(land: Land, state: FilmState, on_land: float | None = None) -> float:
     """Land + LOC + released - supplied - initial: zero up to round-off [m^3]
     (``on_land``: the volume on the land, when already summed)."""
-    return ((volume(land, state) if on_land is None else on_land) + state.loc + state.released_gap + state.released_groove
-            - state.supplied - state.initial)
+    on_land = volume(land, state) if on_land is None else on_land
+    return (on_land + state.loc + state.released_gap + state.released_groove - state.supplied
+            - state.initial)
 
 
 @dataclass(frozen=True)

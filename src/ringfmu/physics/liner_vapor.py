@@ -142,29 +142,25 @@ def evaporation_flux(species, chi, h_gas, T_int, p_gas):
 
 def mole_fractions(species, mass):
     """Mole fractions from species masses per area (..., n_species); zero where dry."""
-    return _mole_fractions(np.array([s.M for s in species]), mass)
-
-
-def _mole_fractions(M, mass):
-    n = mass / M
+    n = mass / np.array([s.M for s in species])
     total = n.sum(axis=-1, keepdims=True)
     return np.divide(n, total, out=np.zeros_like(n), where=total > 0)
 
 
 def evaporate(species, mass, h_gas, T_int, p_gas, dt, exposed):
-    """Remove one step of evaporation from the exposed film; never more than is there.
+    """Remove one step of evaporation from the exposed film; never more than is there
+    (the node update of :func:`vapor_step`, :func:`.vapor_kernel.evaporate_node`).
 
     mass: (..., n_species) [kg/m^2]; exposed: boolean (...). Returns (new mass, removed).
     """
+    new = np.array(mass, dtype=float)
+    coefficients = np.broadcast_to(transfer_coefficients(species, T_int), new.shape)
     M = np.array([s.M for s in species])
-    removed = _removed(mass, transfer_coefficients(species, T_int), M, h_gas / p_gas, dt)
-    removed = np.where(exposed[..., None], removed, 0.0)
-    return mass - removed, removed
-
-
-def _removed(mass, coefficients, M, h_over_p, dt):
-    """One step's evaporation from the film ``mass`` (..., n_species), at most all of it."""
-    return np.minimum(h_over_p * dt * _mole_fractions(M, mass) * coefficients, mass)
+    rows, coeff = new.reshape(-1, new.shape[-1]), coefficients.reshape(-1, new.shape[-1])
+    out = np.zeros(new.shape[-1])
+    for k in np.flatnonzero(np.broadcast_to(exposed, new.shape[:-1]).ravel()):
+        vapor_kernel.evaporate_node(rows[k], coeff[k], M, h_gas / p_gas * dt, out)
+    return new, np.asarray(mass) - new
 
 
 @functools.lru_cache(maxsize=16)

@@ -10,9 +10,11 @@ from numba import njit
 
 
 @njit(cache=True, nogil=True)
-def _evaporate(mass, coefficients, M, h_over_p_dt, out):
+def evaporate_node(mass, coefficients, M, h_over_p_dt, out):
     """One step's evaporation of a node's film ``mass`` (n_species,), at most all of it,
-    in place; the removed masses per area are added to ``out``."""
+    in place (seed 000 Eq. 22: mdot_i = (h / p) chi_i C_i, C from
+    ``liner_vapor.transfer_coefficients``); the removed masses per area are added to
+    ``out``."""
     total = 0.0
     for i in range(mass.shape[0]):
         total += mass[i] / M[i]
@@ -59,13 +61,13 @@ def advance(below, dry, laid, taken, evap_below, evap_dry, z, n_dry, n_open, fre
     # the open film evaporates
     out = np.zeros(n_s)
     for k in range(n_dry, n_open):
-        _evaporate(below[k], coefficients[k], M, h_over_p_dt, out)
+        evaporate_node(below[k], coefficients[k], M, h_over_p_dt, out)
     for i in range(n_s):
         evap_below[i] += out[i] * area_z
         out[i] = 0.0
     for j in range(n_phi):
         for k in range(min(n_open, n_dry)):
-            _evaporate(dry[j, k], coefficients[k], M, h_over_p_dt, out)
+            evaporate_node(dry[j, k], coefficients[k], M, h_over_p_dt, out)
     for i in range(n_s):
         evap_dry[i] += out[i] * area_z / n_phi
 
