@@ -140,13 +140,6 @@ def evaporation_flux(species, chi, h_gas, T_int, p_gas):
     return h_gas / p_gas * chi * transfer_coefficients(species, T_int)
 
 
-def mole_fractions(species, mass):
-    """Mole fractions from species masses per area (..., n_species); zero where dry."""
-    n = mass / np.array([s.M for s in species])
-    total = n.sum(axis=-1, keepdims=True)
-    return np.divide(n, total, out=np.zeros_like(n), where=total > 0)
-
-
 def evaporate(species, mass, h_gas, T_int, p_gas, dt, exposed):
     """Remove one step of evaporation from the exposed film; never more than is there
     (the node update of :func:`vapor_step`, :func:`.vapor_kernel.evaporate_node`).
@@ -198,8 +191,8 @@ class VaporLiner:
 @dataclass
 class VaporState:
     """Species masses per area: below (n_z, n_s) uniform around the bore, dry
-    (n_phi, n_dry, n_s) on the dry region's nodes; accounts per species [kg]: laid by the rings, taken back by them,
-    evaporated below and in the dry region."""
+    (n_phi, n_dry, n_s) on the dry region's nodes; accounts per species [kg]: laid by
+    the rings, taken back by them, evaporated below and in the dry region."""
 
     below: np.ndarray
     dry: np.ndarray
