@@ -16,7 +16,8 @@ import zipfile
 from pathlib import Path
 
 from ringfmu.fmi.build import ensure_built
-from ringfmu.master import cosim, scenario, ssp
+from ringfmu.master import cosim, scenario as run_scenario, ssp
+from ringfmu.system import scenario
 
 ROOT = Path(__file__).resolve().parents[1]
 UNITS = ["CrankKinematics", "EngineCycle"]
@@ -31,7 +32,7 @@ def main():
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 
     log_output_level(CosimLogLevel.ERROR)
-    sc = scenario.load(ROOT / "scenarios" / "isuzu_4jj1_2000rpm.toml")
+    sc = scenario.load_built(ROOT / "scenarios" / "isuzu_4jj1_2000rpm.toml", args.fmus)
     sc = sc.subsystem(UNITS)
     paths = ensure_built(args.fmus, UNITS)
     h = math.radians(sc.step_deg) / sc.speed  # [s]
@@ -44,7 +45,7 @@ def main():
         t0 = time.perf_counter()
         ex.simulate_until(int(round((args.steps + 1) * h * 1e9)))
         t_lib = time.perf_counter() - t0
-        master = cosim.Master(scenario.from_ssp(sc, path), args.fmus)
+        master = cosim.Master(run_scenario.from_ssp(sc, path), args.fmus)
         try:
             master.initialize()
             master.advance()

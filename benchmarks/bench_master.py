@@ -20,7 +20,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from ringfmu.master import cosim, scenario  # noqa: E402
+from ringfmu.master import cosim  # noqa: E402
+from ringfmu.system import scenario  # noqa: E402
 from tests.master.in_process import open_in_process  # noqa: E402
 
 DEFAULT = ROOT / "scenarios" / "isuzu_4jj1_2000rpm.toml"
@@ -38,7 +39,7 @@ def main():
     ap.add_argument("--long-cycles", type=int, default=1000)
     ap.add_argument("--fmus", default=str(ROOT / "fmus"))
     args = ap.parse_args()
-    sc = scenario.load(DEFAULT)
+    sc = scenario.load_built(DEFAULT, args.fmus)
     run = lambda s, **kw: cosim.run(s, fmu_dir=args.fmus, progress=False, **kw)
     # stepping only (each run's cycles): the first run in a process also pays one-time
     # imports (torch, chemicals) that the second finds loaded

@@ -17,7 +17,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
-from ringfmu.master import scenario  # noqa: E402
+from ringfmu.system import scenario  # noqa: E402
 from ringfmu.sweep import arrangements, engine, stages  # noqa: E402
 
 DEFAULT = ROOT / "scenarios" / "isuzu_4jj1_2000rpm.toml"
@@ -28,7 +28,7 @@ def main():
     ap.add_argument("--n", type=int, default=8, help="arrangements per measurement")
     ap.add_argument("--step", type=float, default=None, help="communication step [deg]")
     args = ap.parse_args()
-    sc = scenario.load(DEFAULT)
+    sc = scenario.load_built(DEFAULT, "fmus")
     settings = stages.Settings(step_deg=args.step or sc.step_deg)
     full = arrangements.grid(0.0, 10.0)
     plain = len(arrangements.grid(0.0, 10.0, near=()))

@@ -57,6 +57,9 @@ DRIVERS = {
     "RingDynamics": {"p_above1": lambda i: TABLE.state(theta(i))[0],
                      "p_behind1": lambda i: TABLE.state(theta(i))[0],
                      "a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2]},
+    "Crankshaft": {"p_cyl": lambda i: TABLE.state(theta(i))[0],
+                   "v_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[1],
+                   "P_fric1": lambda i: 200.0},
 }
 
 
@@ -112,6 +115,8 @@ def physics_run(name):
         return land_oil_physics_run()
     if name == "LinerVaporization":
         return vapor_physics_run()
+    if name == "Crankshaft":
+        return crankshaft_physics_run()
     slave = initialized("GasNetwork")
     net, t_land = slave.net, slave._t_land()
     st = [slave.state, TABLE.state(0.0)[0]]
@@ -225,6 +230,21 @@ def vapor_physics_run():
             st[0] = lv.vapor_step(slave.liner, st[0], slave.species_data, slave.fresh, h_below, 1e-6,
                                   st[1], x, 0.018, 0.0, 12.0, 900.0, TABLE.state(theta(i))[0], H)
             st[1] = x
+    return run
+
+
+def crankshaft_physics_run():
+    from ringfmu.physics import crankshaft as cs
+
+    s = initialized("Crankshaft")
+    w = [s.omega_ref]
+
+    def run(n):
+        for i in range(n):
+            p = TABLE.state(theta(i))[0]
+            v = k.piston_motion(GEOM, math.radians(theta(i)), w[0])[1]
+            torque = cs.gas_torque(p, s.p_case, s.bore, v, w[0]) - cs.friction_torque(200.0, w[0])
+            w[0] = cs.step_speed(w[0], H, s.inertia, torque, s.T_load0, s.gain, s.omega_ref)
     return run
 
 

@@ -12,18 +12,20 @@ ENGINE_SYSTEM = SCENARIOS / "engine_system_isuzu.toml"
 
 def _build(args):
     from .fmi.build import build
-    from .master import scenario, ssp
+    from .master import ssp
+    from .system import scenario, wiring
 
     paths = {p.stem: p for p in build(args.dest)}
     for path in paths.values():
         print(path)
-    scenarios = [scenario.load(f) for f in sorted(SCENARIOS.glob("*.toml"), key=lambda f: f != DEFAULT)]
-    pack = [s for s in scenarios if set(s.units) <= set(scenario.DEFAULT_SYSTEM)]
-    print(ssp.write_ssp(Path(args.dest) / "RingPack.ssp", {u: paths[u] for u in scenario.DEFAULT_SYSTEM},
-                        scenario.CONNECTIONS, pack))
-    engine = scenario.load(ENGINE_SYSTEM)  # the ring pack in an engine: crankshaft and dynamometer
+    scenarios = [scenario.load(f, args.dest)
+                 for f in sorted(SCENARIOS.glob("*.toml"), key=lambda f: f != DEFAULT)]
+    pack = [s for s in scenarios if set(s.units) <= set(wiring.DEFAULT_SYSTEM)]
+    print(ssp.write_ssp(Path(args.dest) / "RingPack.ssp", {u: paths[u] for u in wiring.DEFAULT_SYSTEM},
+                        wiring.CONNECTIONS, pack))
+    engine = scenario.load(ENGINE_SYSTEM, args.dest)  # the ring pack in an engine: crankshaft, dynamometer
     print(ssp.write_ssp(Path(args.dest) / "EngineSystem.ssp", {u: paths[u] for u in engine.units},
-                        scenario.CONNECTIONS, [engine]))
+                        wiring.CONNECTIONS, [engine], name="EngineSystem"))
     return 0
 
 
@@ -45,20 +47,22 @@ def _validate(args):
 
 def _simulate(args):
     from .fmi.build import ensure_built
-    from .master import cosim, results, scenario, ssp
+    from .master import cosim, results, scenario as run_scenario, ssp
+    from .system import scenario
 
-    sc = scenario.load(args.scenario)
+    ensure_built(args.dest)
+    sc = scenario.load(args.scenario, args.dest)
     # the master steps the system as an SSP: the same file other tools load
-    paths = ensure_built(args.dest, sc.units)
+    paths = cosim.fmu_paths(args.dest, sc.units)
     system = ssp.write_ssp(Path(args.dest) / f"{sc.path.stem}.ssp", {u: paths[u] for u in sc.units},
                            sc.connections, [sc])
-    sc = scenario.from_ssp(sc, system)
+    sc = run_scenario.from_ssp(sc, system)
     out = Path(args.out or Path("results") / sc.path.stem)
     out.mkdir(parents=True, exist_ok=True)
     result = cosim.run(sc, fmu_dir=args.dest, cycles=args.cycles, progress=not args.quiet,
                        save=args.save, resume=args.resume)
     csv_path = results.write_csv(result, out / "timeseries.csv")
-    table = results.cycle_table(result, sc.displacement, sc.speed)
+    table = results.cycle_table(result, sc.displacement, sc.speed, sc.report)
     results.write_table(table, out / "cycles.csv")
     results.plot_loc(table, out / "loc.png", title=sc.name)
     for cycle, text in result["events"]:
@@ -72,10 +76,12 @@ def _simulate(args):
 
 
 def _sweep(args):
-    from .master import scenario
+    from .fmi.build import ensure_built
     from .sweep import arrangements, engine, report, stages
+    from .system import scenario
 
-    sc = scenario.load(args.scenario)
+    ensure_built(args.dest)
+    sc = scenario.load(args.scenario, args.dest)
     phi1 = sc.start_values.get("RingDynamics", {}).get("phi_gap1", 0.0)
     arrs = arrangements.grid(phi1, args.grid, near=() if args.no_refine else (2.0, 4.0))
     step = args.step or sc.step_deg
@@ -121,14 +127,21 @@ def _train_flowfield(args):
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="ringfmu", description=__doc__)
-    parser.add_argument("--dest", default="fmus", help="folder of the built FMUs (default: fmus)")
+    # --dest is taken before or after the subcommand (ringfmu build --dest DIR)
+    dest = argparse.ArgumentParser(add_help=False)
+    dest.add_argument("--dest", default=argparse.SUPPRESS,
+                      help="folder of the built FMUs (default: fmus)")
+    parser = argparse.ArgumentParser(prog="ringfmu", description=__doc__, parents=[dest])
     sub = parser.add_subparsers(dest="command", required=True)
-    sub.add_parser("build", help="build one FMU per unit into --dest").set_defaults(func=_build)
-    p = sub.add_parser("validate", help="validate FMUs (fmpy checks and the FMI 2.0 XSD)")
+
+    def command(name, **kw):
+        return sub.add_parser(name, parents=[dest], **kw)
+
+    command("build", help="build one FMU per unit into --dest").set_defaults(func=_build)
+    p = command("validate", help="validate FMUs (fmpy checks and the FMI 2.0 XSD)")
     p.add_argument("fmus", nargs="*", help="FMU files (default: build and check every unit)")
     p.set_defaults(func=_validate)
-    p = sub.add_parser("simulate", help="co-simulate a scenario through FMI")
+    p = command("simulate", help="co-simulate a scenario through FMI")
     p.add_argument("scenario", help="scenario TOML file")
     p.add_argument("--cycles", type=int, default=None, help="engine cycles (default: scenario's)")
     p.add_argument("--out", default=None, help="results folder (default: results/<scenario>)")
@@ -136,7 +149,7 @@ def main(argv=None) -> int:
     p.add_argument("--save", default=None, help="write the run's state (FMU states + master) here")
     p.add_argument("--resume", default=None, help="continue a run saved with --save")
     p.set_defaults(func=_simulate)
-    p = sub.add_parser("sweep", help="LOC range over ring-gap arrangements (seed 000 §4.4), on Dask")
+    p = command("sweep", help="LOC range over ring-gap arrangements (seed 000 §4.4), on Dask")
     p.add_argument("scenario", help="scenario TOML file")
     p.add_argument("--grid", type=float, default=10.0, help="gap grid [deg] (default 10)")
     p.add_argument("--no-refine", action="store_true",
@@ -156,7 +169,7 @@ def main(argv=None) -> int:
                    "an interrupted sweep resumes there")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_sweep)
-    p = sub.add_parser("train-flowfield", help="regenerate the land-CFD data and the flow-field "
+    p = command("train-flowfield", help="regenerate the land-CFD data and the flow-field "
                        "predictor's weights (seeded)")
     p.add_argument("--out", default=str(Path(__file__).resolve().parents[2] / "models"),
                    help="folder of the weights and model card (default: models/)")
@@ -167,6 +180,7 @@ def main(argv=None) -> int:
     p.add_argument("--workers", type=int, default=2, help="processes solving the CFD cases")
     p.set_defaults(func=_train_flowfield)
     args = parser.parse_args(argv)
+    args.dest = getattr(args, "dest", "fmus")
     from fmpy.fmi1 import FMICallException
 
     try:

@@ -124,9 +124,9 @@ CASES = {
     "RingDynamics": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_ring_loads(),
                          start_values={"dist_amp2": 12e-6, "dist_amp4": 2e-6}),
     "RingLinerLubrication": dict(stop_time=CYCLE_S / 2, output_interval=CYCLE_S / 720,
-                                 input=_lubrication_loads(), start_values={"n_nodes": 300}),
+                                 input=_lubrication_loads(), start_values={"n_liner_nodes": 300}),
     "LinerVaporization": dict(stop_time=2 * CYCLE_S, output_interval=CYCLE_S / 720,
-                              input=_cylinder_gas(), start_values={"n_nodes": 60}),
+                              input=_cylinder_gas(), start_values={"n_stroke_nodes": 60}),
     "OilTransport": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_land_flows(),
                          start_values={"phi_gap1": 0.0, "phi_gap2": 120.0, "phi_supply": 5.0}),
 }

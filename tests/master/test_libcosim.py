@@ -14,7 +14,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ringfmu.master import cosim, scenario, ssp
+from ringfmu.master import cosim, scenario as run_scenario, ssp
+from ringfmu.system import scenario
 
 ENGINE = Path(__file__).resolve().parents[2] / "scenarios" / "engine_system_isuzu.toml"
 #: output -> relative tolerance of the second cycle's mean
@@ -45,13 +46,14 @@ def _libcosim(folder, h, steps, watch):
 
 
 def test_libcosim_runs_the_engine_system_ssp_and_agrees_with_our_master(fmu_dir, tmp_path):
-    sc = scenario.load(ENGINE).subsystem(scenario.load(ENGINE).units, step_deg=2.0)
+    engine = scenario.load(ENGINE, fmu_dir)
+    sc = engine.subsystem(engine.units, step_deg=2.0)
     path = ssp.write_ssp(tmp_path / "engine.ssp", {u: fmu_dir / f"{u}.fmu" for u in sc.units},
                          sc.connections, [sc])
     zipfile.ZipFile(path).extractall(tmp_path / "engine")
     n = int(720 / sc.step_deg)
     theirs = _libcosim(tmp_path / "engine", math.radians(sc.step_deg) / sc.speed, 2 * n, TOLERANCE)
-    ours = cosim.run(scenario.from_ssp(sc, path), fmu_dir=fmu_dir, cycles=2, progress=False)
+    ours = cosim.run(run_scenario.from_ssp(sc, path), fmu_dir=fmu_dir, cycles=2, progress=False)
     for key, tol in TOLERANCE.items():
         mine = ours["columns"][".".join(key)][1:]
         assert theirs[key][n:].mean() == pytest.approx(mine[n:].mean(), rel=tol), key

@@ -5,14 +5,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from ringfmu.master import cosim, scenario
+from ringfmu.master import cosim
+from ringfmu.system import scenario
 
 DEFAULT = Path(__file__).resolve().parents[2] / "scenarios" / "isuzu_4jj1_2000rpm.toml"
 UNITS = ["CrankKinematics", "EngineCycle", "GasNetwork", "OilTransport", "LinerVaporization"]
 
 
-def _scenario(**run):
-    sc = scenario.load(DEFAULT)
+def _scenario(fmu_dir, **run):
+    sc = scenario.load(DEFAULT, fmu_dir)
     starts = {u: dict(sc.start_values.get(u, {})) for u in UNITS}
     starts["OilTransport"].update(mdot_supply=2e-6, phi_supply=5.0, nx=240, ny=8)
     settings = dict(step_deg=2.0, slow_step_deg=2.0) | run
@@ -24,7 +25,7 @@ def _last(result, name):
 
 
 def test_a_resumed_run_equals_the_uninterrupted_one(fmu_dir, tmp_path):
-    sc = _scenario()
+    sc = _scenario(fmu_dir)
     whole = cosim.run(sc, fmu_dir=fmu_dir, cycles=3, progress=False)
     saved = tmp_path / "run.pkl"
     cosim.run(sc, fmu_dir=fmu_dir, cycles=2, progress=False, save=saved)
@@ -37,7 +38,7 @@ def test_a_resumed_run_equals_the_uninterrupted_one(fmu_dir, tmp_path):
 
 def test_a_run_resumed_while_replaying_equals_the_uninterrupted_one(fmu_dir, tmp_path):
     """Saved in the replay (its reference cycle with it), resumed, stepped on."""
-    sc = _scenario(replay=True, periodic_tol=5e-3, slow_step_deg=6.0)
+    sc = _scenario(fmu_dir, replay=True, periodic_tol=5e-3, slow_step_deg=6.0)
     whole = cosim.run(sc, fmu_dir=fmu_dir, cycles=7, progress=False, trace_cycles=1)
     saved = tmp_path / "run.pkl"
     first = cosim.run(sc, fmu_dir=fmu_dir, cycles=5, progress=False, save=saved)
@@ -49,8 +50,8 @@ def test_a_run_resumed_while_replaying_equals_the_uninterrupted_one(fmu_dir, tmp
 
 def test_periodic_replay_gives_the_oil_of_full_stepping(fmu_dir):
     """Stated tolerance: oil on the land, released and evaporated within 0.5 %."""
-    full = cosim.run(_scenario(), fmu_dir=fmu_dir, cycles=6, progress=False)
-    fast = cosim.run(_scenario(replay=True, periodic_tol=5e-3, check_every=2), fmu_dir=fmu_dir,
+    full = cosim.run(_scenario(fmu_dir), fmu_dir=fmu_dir, cycles=6, progress=False)
+    fast = cosim.run(_scenario(fmu_dir, replay=True, periodic_tol=5e-3, check_every=2), fmu_dir=fmu_dir,
                      cycles=6, progress=False)
     assert any(text.startswith("replay") for _, text in fast["events"])
     for name in ("OilTransport.m_oil_land2@end", "OilTransport.m_released@end",
@@ -68,7 +69,7 @@ def test_a_cycle_replayed_at_the_slow_step_equals_replay_step_by_step(fmu_dir, m
                                                                       checked):
     """The slow units get the same inputs (the same means, summed in the same order),
     and the cycle means are summed alike: the same results to the bit."""
-    sc = _scenario(replay=True, periodic_tol=5e-3, check_every=3, slow_step_deg=6.0, slow_units=slow)
+    sc = _scenario(fmu_dir, replay=True, periodic_tol=5e-3, check_every=3, slow_step_deg=6.0, slow_units=slow)
     whole = cosim.run(sc, fmu_dir=fmu_dir, cycles=8, progress=False, trace_cycles=1)
     monkeypatch.setattr(cosim.Master, "can_replay_cycle", lambda self: False)
     stepped = cosim.run(sc, fmu_dir=fmu_dir, cycles=8, progress=False, trace_cycles=1)
@@ -84,15 +85,15 @@ def test_a_cycle_replayed_at_the_slow_step_equals_replay_step_by_step(fmu_dir, m
 
 def test_slow_units_at_twice_the_step_keep_the_oil_and_the_vapour(fmu_dir):
     """Stated tolerance: 2 % on land oil and evaporated mass after 3 cycles."""
-    base = cosim.run(_scenario(), fmu_dir=fmu_dir, cycles=3, progress=False)
-    slow = cosim.run(_scenario(slow_step_deg=4.0), fmu_dir=fmu_dir, cycles=3, progress=False)
+    base = cosim.run(_scenario(fmu_dir), fmu_dir=fmu_dir, cycles=3, progress=False)
+    slow = cosim.run(_scenario(fmu_dir, slow_step_deg=4.0), fmu_dir=fmu_dir, cycles=3, progress=False)
     for name in ("OilTransport.m_oil_land2@end", "LinerVaporization.m_vap@end"):
         assert _last(slow, name) == pytest.approx(_last(base, name), rel=0.02), name
 
 
 def test_halving_the_step_changes_blowby_per_cycle_by_under_one_percent(fmu_dir):
     units = ["CrankKinematics", "EngineCycle", "GasNetwork"]
-    sc = scenario.load(DEFAULT)
+    sc = scenario.load(DEFAULT, fmu_dir)
     sc = sc.subsystem(units)
     coarse = cosim.run(replace(sc, step_deg=1.0, slow_step_deg=1.0), fmu_dir=fmu_dir, cycles=2,
                        progress=False)
@@ -119,7 +120,7 @@ def test_fixed_point_iteration_converges_the_gas_ring_loop(fmu_dir):
     most steps of a cycle (the explicit coupling lets them lag one step); steps where a
     ring changes its seat (a discontinuous map) may not converge and are counted."""
     units = ["CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics"]
-    sc = scenario.load(DEFAULT)
+    sc = scenario.load(DEFAULT, fmu_dir)
     sc = sc.subsystem(units, step_deg=2.0, iterations=12, iteration_tol=1e-8)
     res = cosim.run(sc, fmu_dir=fmu_dir, cycles=1, progress=False)
     assert res["unconverged_steps"] < 0.25 * 360  # of 360 steps (2 deg)
@@ -134,7 +135,7 @@ def test_fixed_point_iteration_converges_the_gas_ring_loop(fmu_dir):
 def test_a_subsystem_driven_by_a_recorded_cycle_equals_the_full_run(fmu_dir):
     """The gas network and vaporization stepped alone on a recorded cycle of the crank and
     cylinder units receive exactly what those units handed on in the full run."""
-    sc = _scenario().subsystem(["CrankKinematics", "EngineCycle", "GasNetwork", "LinerVaporization"])
+    sc = _scenario(fmu_dir).subsystem(["CrankKinematics", "EngineCycle", "GasNetwork", "LinerVaporization"])
     full = cosim.run(sc, fmu_dir=fmu_dir, cycles=1, progress=False,
                      record=("CrankKinematics", "EngineCycle"))
     driven = cosim.run(sc.subsystem(["GasNetwork", "LinerVaporization"]), fmu_dir=fmu_dir, cycles=1,

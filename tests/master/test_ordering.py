@@ -2,7 +2,7 @@
 import random
 
 from ringfmu.master.ordering import coupling_order, lagging_connections
-from ringfmu.master.scenario import CONNECTIONS, DEFAULT_SYSTEM
+from ringfmu.system.wiring import CONNECTIONS, DEFAULT_SYSTEM
 
 
 def test_default_system_order_follows_the_signals():

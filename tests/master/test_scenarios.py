@@ -1,17 +1,24 @@
-"""Every scenario in scenarios/ loads, its values are accepted by the FMUs, and it steps."""
+"""Every scenario in scenarios/ loads, its values are accepted by the FMUs, and it runs."""
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from ringfmu.master import cosim, scenario
+from ringfmu.master import cosim
+from ringfmu.system import scenario
 
 SCENARIOS = sorted((Path(__file__).resolve().parents[2] / "scenarios").glob("*.toml"))
+# The seed 004 gasoline engine's second land floods in its first cycle: the top ring puts
+# the oil control ring's streak (h_streak over its gap) onto one cell of the land, deeper
+# than the land clearance (issue 20: the ring gap as an opening, the streak's supply).
+FLOODS = pytest.mark.xfail(strict=True, reason="second land floods (film > 0.9 x clearance)")
+RUNS = [pytest.param(p, marks=FLOODS) if p.stem.startswith("seed004") else p for p in SCENARIOS]
 
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
 def test_scenario_initializes_and_steps_through_fmi(fmu_dir, path):
-    sc = scenario.load(path)
+    sc = scenario.load(path, fmu_dir)
     master = cosim.Master(sc, fmu_dir)
     try:
         master.initialize()
@@ -29,9 +36,34 @@ def test_scenario_initializes_and_steps_through_fmi(fmu_dir, path):
                                            ("seed000_heavy_duty_diesel_1500rpm", True)])
 def test_seed000_profiles_have_their_gas_flow_direction(fmu_dir, name, reverse):
     """Seed 000 §4.3: the gas engine's flow is always positive, the diesel's reverses."""
-    sc = scenario.load(Path(__file__).resolve().parents[2] / "scenarios" / f"{name}.toml")
+    sc = scenario.load(Path(__file__).resolve().parents[2] / "scenarios" / f"{name}.toml", fmu_dir)
     units = ["CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics"]
     sc = sc.subsystem(units, step_deg=1.0)
     cols = cosim.run(sc, fmu_dir=fmu_dir, cycles=2, progress=False, trace_cycles=1)["columns"]
     reverse_deg = np.mean(cols["GasNetwork.mdot_gap1"] < 0) * 720.0
     assert (reverse_deg > 90.0) if reverse else (reverse_deg == 0.0), reverse_deg
+
+
+def _whole(sc, step_deg):
+    slow = max(sc.slow_step_deg, step_deg)
+    return replace(sc, step_deg=step_deg, slow_step_deg=step_deg * round(slow / step_deg))
+
+
+@pytest.mark.parametrize("path", RUNS, ids=[p.stem for p in SCENARIOS])
+def test_scenario_runs_a_whole_cycle_with_every_unit(fmu_dir, path):
+    """One engine cycle at 2 deg with every unit the scenario declares; the land's oil
+    account closes (held + released + LOC = supplied, to round-off)."""
+    sc = scenario.load(path, fmu_dir)
+    res = cosim.run(_whole(sc, 2.0), fmu_dir=fmu_dir, cycles=1, progress=False)
+    last = res["cycles"][-1]
+    assert np.isfinite(list(last.values())).all()
+    if "OilTransport.m_balance@end" in last:
+        assert abs(last["OilTransport.m_balance@end"]) < 1e-12
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", RUNS, ids=[p.stem for p in SCENARIOS])
+def test_scenario_runs_its_own_cycles_at_its_own_step(fmu_dir, path):
+    sc = scenario.load(path, fmu_dir)
+    res = cosim.run(sc, fmu_dir=fmu_dir, progress=False)
+    assert len(res["cycles"]) == sc.cycles

@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 from ringfmu.cli import main
-from ringfmu.fmi.si_units import to_si
-from ringfmu.master import results, scenario
+from ringfmu.units import to_si
+from ringfmu.master import results
+from ringfmu.system import scenario
 from ringfmu.physics import engine_cycle as ec
 from ringfmu.physics import kinematics as k
 
@@ -28,9 +29,9 @@ def test_writes_results_with_units_and_a_plot(run):
     assert (run / "cycle.png").stat().st_size > 10_000
 
 
-def test_master_through_fmi_equals_the_physics_in_process(run):
+def test_master_through_fmi_equals_the_physics_in_process(run, fmu_dir):
     cols, _ = results.read_csv(run / "timeseries.csv")
-    sc = scenario.load(DEFAULT)
+    sc = scenario.load(DEFAULT, fmu_dir)
     crank = sc.start_values["CrankKinematics"]
     geom = k.CrankGeometry(crank["bore"], crank["stroke"], crank["rod_length"],
                            crank["pin_offset"], crank["compression_ratio"])
@@ -57,22 +58,17 @@ def test_default_scenario_hits_its_published_operating_point(run):
     assert 1.0 < cols["EngineCycle.imep"][-1] / bmep < 1.15
 
 
-def test_unknown_scenario_variable_is_named(tmp_path):
-    bad = tmp_path / "bad.toml"
-    bad.write_text(DEFAULT.read_text().replace("T_wall = 450.0", "T_wal = 450.0"))
-    with pytest.raises(ValueError, match="T_wal is no parameter or input of EngineCycle"):
-        scenario.load(bad)
-
-
-def test_gas_network_through_fmi_equals_the_physics_in_process(run):
+def test_gas_network_through_fmi_equals_the_physics_in_process(run, fmu_dir):
     """Step the physics with the cylinder pressure and ring positions the master fed the
     FMU (ring positions of the step before: Gauss-Seidel order): same pressures."""
     from ringfmu.fmi.slaves.gas_network import GasNetwork
     from ringfmu.physics import gas_network as gn
 
     cols, _ = results.read_csv(run / "timeseries.csv")
-    sc = scenario.load(DEFAULT)
-    slave = GasNetwork(instance_name="ref", resources=".")  # only to read the default pack
+    sc = scenario.load(DEFAULT, fmu_dir)
+    slave = GasNetwork(instance_name="ref", resources=".")  # the scenario's pack, in-process
+    for key, value in sc.start_values["GasNetwork"].items():
+        setattr(slave, key, value)
     slave.setup_experiment(0.0)
     slave.enter_initialization_mode()
     slave.exit_initialization_mode()

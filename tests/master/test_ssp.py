@@ -5,11 +5,16 @@ import pytest
 from fmpy.ssp.ssd import read_ssd
 from lxml import etree
 
-from ringfmu.master import scenario, ssp
+from pathlib import Path
+
+from ringfmu.master import scenario as run_scenario, ssp
+from ringfmu.system import scenario
+
+SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
 
 
 def test_build_writes_a_valid_ssp_with_every_unit_connection_and_parameter(fmu_dir, tmp_path):
-    sc = scenario.load(scenario.Path(__file__).resolve().parents[2] / "scenarios" / "isuzu_4jj1_2000rpm.toml")
+    sc = scenario.load(SCENARIOS / "isuzu_4jj1_2000rpm.toml", fmu_dir)
     fmus = {u: fmu_dir / f"{u}.fmu" for u in sc.units}
     path = ssp.write_ssp(tmp_path / "RingPack.ssp", fmus, sc.connections, [sc])
     assert ssp.validate(path) == []
@@ -25,7 +30,7 @@ def test_build_writes_a_valid_ssp_with_every_unit_connection_and_parameter(fmu_d
 
 def test_a_malformed_parameter_set_is_reported(fmu_dir, tmp_path):
     """The check can fail: a ParameterSet without name and parameters breaks the schema."""
-    sc = scenario.load(scenario.Path(__file__).resolve().parents[2] / "scenarios" / "isuzu_4jj1_2000rpm.toml")
+    sc = scenario.load(SCENARIOS / "isuzu_4jj1_2000rpm.toml", fmu_dir)
     path = ssp.write_ssp(tmp_path / "bad.ssp", {"CrankKinematics": fmu_dir / "CrankKinematics.fmu"},
                          [], [sc])
     with zipfile.ZipFile(path, "a") as z:
@@ -38,10 +43,10 @@ def test_the_master_reads_back_what_the_ssp_declares(fmu_dir, tmp_path):
     """Scenario -> .ssp -> scenario: same units, coupling and values (parameters and the
     start values of inputs, e.g. the crank's speed)."""
     for name in ("isuzu_4jj1_2000rpm", "seed002_80mm_3400rpm"):
-        sc = scenario.load(scenario.Path(__file__).resolve().parents[2] / "scenarios" / f"{name}.toml")
+        sc = scenario.load(SCENARIOS / f"{name}.toml", fmu_dir)
         fmus = {u: fmu_dir / f"{u}.fmu" for u in sc.units}
         path = ssp.write_ssp(tmp_path / f"{name}.ssp", fmus, sc.connections, [sc])
-        back = scenario.from_ssp(sc, path)
+        back = run_scenario.from_ssp(sc, path)
         assert back.units == sc.units
         assert set(back.connections) == {c for c in sc.connections
                                          if c[0] in sc.units and c[2] in sc.units}

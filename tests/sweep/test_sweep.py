@@ -8,10 +8,11 @@ import time
 
 import pytest
 
-from ringfmu.master import scenario
+from ringfmu.fmi.build import ensure_built
 from ringfmu.sweep import arrangements, engine, report, stages
+from ringfmu.system import scenario
 
-SCENARIO = scenario.load(scenario.__file__.rsplit("/src/", 1)[0] + "/scenarios/isuzu_4jj1_2000rpm.toml")
+DEFAULT = scenario.Path(__file__).resolve().parents[2] / "scenarios" / "isuzu_4jj1_2000rpm.toml"
 # coarse, so that the tests run in seconds; every stage runs (threshold 0)
 SETTINGS = stages.Settings(step_deg=8.0, baseline_cycles=1, scraping_cycles=1, threshold=0.0,
                            transport_cycles=1, transport_step_deg=8.0)
@@ -23,9 +24,16 @@ def _lines(folder):
 
 
 @pytest.fixture(scope="module")
-def serial(tmp_path_factory):
+def sc():
+    """The default scenario, against the FMUs the sweep uses (fmus/, built if stale)."""
+    ensure_built("fmus")
+    return scenario.load(DEFAULT, "fmus")
+
+
+@pytest.fixture(scope="module")
+def serial(tmp_path_factory, sc):
     folder = tmp_path_factory.mktemp("serial")
-    return folder, engine.run(SCENARIO, ARRS, folder, SETTINGS, serial=True, progress=False)
+    return folder, engine.run(sc, ARRS, folder, SETTINGS, serial=True, progress=False)
 
 
 def _seeded(tmp_path, serial_folder):
@@ -44,19 +52,19 @@ def test_grid_has_the_step_grid_and_the_points_near_alignment():
         arrangements.grid(0.0, 7.0)
 
 
-def test_gap_arrangement_changes_the_streak_scraping(serial):
+def test_gap_arrangement_changes_the_streak_scraping(serial, sc):
     _, res = serial
     rows = {r["key"]: r for r in res["rows"]}
     assert len(rows) == len(ARRS) and not res["failures"]
     # bore distortion: the oil ring gap near the second ring gap changes what passes the rings
     assert rows["0_120_122"]["to_land2"] != pytest.approx(rows["0_120_240"]["to_land2"], rel=1e-3)
     assert all(r["transport"] for r in rows.values())
-    table = {t["mechanism"]: t for t in report.ranges(res["rows"], res["baseline"], SCENARIO)}
+    table = {t["mechanism"]: t for t in report.ranges(res["rows"], res["baseline"], sc)}
     assert table["total"]["min [g/h]"] <= table["total"]["max [g/h]"]
     assert table["vaporization"]["min [g/h]"] == table["vaporization"]["max [g/h]"] > 0.0
 
 
-def test_base_track_once_plus_streak_equals_both_tracks_together(serial):
+def test_base_track_once_plus_streak_equals_both_tracks_together(serial, sc):
     """Stage B simulates only the streak, with the rings' friction and the base track
     from stage A: the tracks share nothing and the rings move as they did there, so the
     sum is what ring dynamics coupled to both tracks gives, to round-off."""
@@ -66,7 +74,7 @@ def test_base_track_once_plus_streak_equals_both_tracks_together(serial):
     rows = {r["key"]: r for r in res["rows"]}
     for arr in ARRS[:2]:
         gaps = {f"phi_gap{i}": p for i, p in enumerate((arr.phi1, arr.phi2, arr.phi3), start=1)}
-        sub = stages._with(SCENARIO.subsystem(stages.SCRAPING, step_deg=SETTINGS.step_deg),
+        sub = stages._with(sc.subsystem(stages.SCRAPING, step_deg=SETTINGS.step_deg),
                            "RingDynamics", gaps)
         both = cosim.run(sub, cycles=SETTINGS.scraping_cycles, progress=False, trace_cycles=0,
                          driver=res["baseline"]["recording"])["cycles"][-1]
@@ -77,9 +85,9 @@ def test_base_track_once_plus_streak_equals_both_tracks_together(serial):
         assert rows[arr.key]["to_land2"] > 0.0
 
 
-def test_two_dask_workers_give_the_serial_result(serial, tmp_path):
+def test_two_dask_workers_give_the_serial_result(serial, tmp_path, sc):
     folder, ref = serial
-    res = engine.run(SCENARIO, ARRS, _seeded(tmp_path, folder), SETTINGS, workers=2, progress=False)
+    res = engine.run(sc, ARRS, _seeded(tmp_path, folder), SETTINGS, workers=2, progress=False)
     got = {r["key"]: r for r in res["rows"]}
     for row in ref["rows"]:
         for k in ("up_scraping", "down_scraping", "to_land2", "reverse_flow", "P_fric1"):
@@ -87,28 +95,28 @@ def test_two_dask_workers_give_the_serial_result(serial, tmp_path):
             assert got[row["key"]][k] == pytest.approx(row[k], rel=1e-9, abs=1e-18)
 
 
-def test_a_resumed_sweep_recomputes_nothing_finished(serial, tmp_path):
+def test_a_resumed_sweep_recomputes_nothing_finished(serial, tmp_path, sc):
     folder, _ = serial
     out = _seeded(tmp_path, folder)
-    first = engine.run(SCENARIO, ARRS, out, SETTINGS, serial=True, progress=False, limit=2)
+    first = engine.run(sc, ARRS, out, SETTINGS, serial=True, progress=False, limit=2)
     assert first["computed"] == 2 and len(_lines(out)) == 2
-    second = engine.run(SCENARIO, ARRS, out, SETTINGS, serial=True, progress=False)
+    second = engine.run(sc, ARRS, out, SETTINGS, serial=True, progress=False)
     assert second["computed"] == len(ARRS) - 2
     keys = [r["key"] for r in _lines(out)]
     assert sorted(keys) == sorted(a.key for a in ARRS)  # each exactly once
     assert _lines(out)[:2] == [r for r in first["rows"]]  # finished rows untouched
 
 
-def test_a_bad_arrangement_fails_alone_and_is_reported(serial, tmp_path):
+def test_a_bad_arrangement_fails_alone_and_is_reported(serial, tmp_path, sc):
     folder, _ = serial
     bad = arrangements.Arrangement(0.0, 1000.0, 0.0)  # phi_gap2 outside its range
-    res = engine.run(SCENARIO, [ARRS[0], bad], _seeded(tmp_path, folder), SETTINGS, serial=True,
+    res = engine.run(sc, [ARRS[0], bad], _seeded(tmp_path, folder), SETTINGS, serial=True,
                      progress=False, retries=1)
     assert [r["key"] for r in res["rows"]] == [ARRS[0].key]
     assert len(res["failures"]) == 1 and "phi_gap2" in res["failures"][0]["error"]
 
 
-def test_killing_a_worker_mid_sweep_still_completes_every_arrangement(serial, tmp_path):
+def test_killing_a_worker_mid_sweep_still_completes_every_arrangement(serial, tmp_path, sc):
     from dask.distributed import Client, LocalCluster
 
     folder, _ = serial
@@ -128,14 +136,14 @@ def test_killing_a_worker_mid_sweep_still_completes_every_arrangement(serial, tm
 
         killer = threading.Thread(target=kill_one_after_the_first_result)
         killer.start()
-        res = engine.run(SCENARIO, arrs, out, SETTINGS, scheduler=cluster.scheduler_address,
+        res = engine.run(sc, arrs, out, SETTINGS, scheduler=cluster.scheduler_address,
                          progress=False)
         killer.join()
     keys = [r["key"] for r in _lines(out)]
     assert sorted(keys) == sorted(a.key for a in arrs), res["failures"]
 
 
-def test_a_failed_oil_transport_keeps_the_scraping_of_its_arrangement(tmp_path):
+def test_a_failed_oil_transport_keeps_the_scraping_of_its_arrangement(tmp_path, sc):
     """Near alignment of the oil ring gap with the second ring gap (140 vs 130 deg) the
     top ring scrapes some 5 g/h of streak oil onto the second land, all at one point:
     the land floods there within the first cycle, outside seed 000 Eq. 15.  The
@@ -143,12 +151,12 @@ def test_a_failed_oil_transport_keeps_the_scraping_of_its_arrangement(tmp_path):
     settings = stages.Settings(step_deg=2.0, baseline_cycles=1, transport_cycles=1,
                                transport_step_deg=2.0)
     arr = arrangements.Arrangement(0.0, 130.0, 140.0)
-    res = engine.run(SCENARIO, [arr], tmp_path, settings, serial=True, progress=False)
+    res = engine.run(sc, [arr], tmp_path, settings, serial=True, progress=False)
     assert not res["failures"]
     (row,) = res["rows"]
     assert row["to_land2"] > settings.threshold
     assert "flooded" in row["transport_error"] and "OilTransport" in row["transport_error"]
     assert row["reverse_flow"] != row["reverse_flow"]  # NaN: not computed
     assert row["up_scraping"] > 0.0 and not row["transport"]
-    table = {r["mechanism"]: r for r in report.ranges(res["rows"], res["baseline"], SCENARIO)}
+    table = {r["mechanism"]: r for r in report.ranges(res["rows"], res["baseline"], sc)}
     assert "total" not in table and table["up_scraping"]["arrangements"] == 1

@@ -36,8 +36,6 @@ from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 from tqdm import tqdm
 
-from ..fmi.build import ensure_built
-from .results import LOC_SOURCES
 from .scenario import Scenario
 from .unpacked import unpacked
 
@@ -176,6 +174,15 @@ def prepare(name, md, fmu: FMU2Slave, start_values) -> Unit:
     return Unit(name, fmu, variables, [v.name for v in outs], [v.valueReference for v in outs])
 
 
+def fmu_paths(fmu_dir, units) -> dict:
+    """Unit -> ``fmu_dir/<unit>.fmu`` (building them is the caller's job: ringfmu build)."""
+    paths = {u: Path(fmu_dir) / f"{u}.fmu" for u in units}
+    missing = [str(p) for p in paths.values() if not p.is_file()]
+    if missing:
+        raise FileNotFoundError(f"no FMU {', '.join(missing)}; build the units first (ringfmu build)")
+    return paths
+
+
 class Master:
     """The units of a scenario, their coupling and the stepping rules."""
 
@@ -192,7 +199,7 @@ class Master:
         if driver is not None and abs(driver.step_deg - scenario.step_deg) > 1e-12:
             raise ValueError(f"driver recorded at {driver.step_deg:g} deg cannot drive a run at "
                              f"{scenario.step_deg:g} deg")
-        paths = paths or ensure_built(fmu_dir, scenario.units)  # paths: FMUs as they are
+        paths = paths or fmu_paths(fmu_dir, scenario.units)
         self.units: list[Unit] = []
         opener = opener or _open  # a test may put an in-process reference behind the same calls
         for name in scenario.units:
@@ -530,7 +537,7 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
     driver, record, record_whole
         See :class:`Master`; the recording of ``record`` is returned as ``recording``.
     paths : dict, optional
-        Unit -> FMU file to use as it is (default: ``fmu_dir``'s, rebuilt if stale).
+        Unit -> FMU file (default: ``fmu_dir/<unit>.fmu``).
 
     Returns
     -------
@@ -565,7 +572,8 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
                 st.traces.append((st.step * master.h, dict(st.latest)))
             if st.cycle > done:
                 bar.update(1)
-                bar.set_postfix(_progress(st, master.h * master.steps_per_cycle))
+                bar.set_postfix(_progress(st, master.h * master.steps_per_cycle,
+                                          scenario.report.get("loc", {})))
         bar.close()
         if save:
             master.save(save)
@@ -578,9 +586,9 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
     return result
 
 
-def _progress(st, cycle_time):
+def _progress(st, cycle_time, loc_sources):
     row = st.rows[-1]
-    loc = sum(row.get(tuple(key.split(".")), 0.0) for key in LOC_SOURCES.values())
+    loc = sum(row.get(tuple(key.split(".")), 0.0) for key in loc_sources.values())
     return {"t": f"{st.cycle * cycle_time:.2f} s", "LOC": f"{loc * 3.6e6:.3g} g/h",
             "mode": "replay" if st.replaying else "step"}
 

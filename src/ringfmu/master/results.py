@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..fmi.si_units import UNITS
+from ..units import UNITS
 
 
 def write_csv(result, path) -> Path:
@@ -31,51 +31,32 @@ def read_csv(path):
     return {n: data[:, i] for i, n in enumerate(names)}, units
 
 
-#: the unit outputs giving LOC per mechanism [kg/s]
-LOC_SOURCES = {"up_scraping": "RingLinerLubrication.mdot_up_scrape1",
-               "reverse_flow": "OilTransport.mdot_loc_gap1",
-               "vaporization": "LinerVaporization.mdot_vap"}
-#: per-cycle table: column -> (source key in the cycle means, scale to the column's unit)
-_CYCLE_COLUMNS = {
-    "blowby [g/h]": ("GasNetwork.blowby", 3.6e6),
-    "blowby_std [L/min]": ("GasNetwork.blowby_std", 6e4),
-    **{f"P_fric{i} [W]": (f"RingLinerLubrication.P_fric{i}", 1.0) for i in (1, 2, 3)},
-    **{f"LOC_{mech} [g/h]": (key, 3.6e6) for mech, key in LOC_SOURCES.items()},
-    "oil_land2 [mg]": ("OilTransport.m_oil_land2@end", 1e6),
-    "oil_released_land2 [g/h]": ("OilTransport.mdot_release", 3.6e6),
-    "imep [bar]": ("EngineCycle.imep@end", 1e-5),
-}
-#: conserved quantities at the end of each cycle, reported as their drift from the first
-#: cycle's value (round-off only): the units' oil accounts (held + released - supplied)
-_BALANCES = {"oil_balance_land2_drift [kg]": "OilTransport.m_balance@end",
-             "oil_balance_liner_drift [kg]": "RingLinerLubrication.m_balance@end",
-             "oil_balance_vapor_drift [kg]": "LinerVaporization.m_balance@end"}
-#: gas in the network minus what came from the cylinder and left as blow-by: constant
-_GAS = ("GasNetwork.m_network@end", "GasNetwork.m_from_cylinder@end", "GasNetwork.m_blowby@end")
+def cycle_table(result, displacement, speed, report) -> dict:
+    """One row per cycle: the columns of ``report`` (for the ring pack: blow-by, friction
+    power per ring, LOC per mechanism in g/h, land oil), LOC in g/kWh of indicated power
+    (IMEP x displacement x cycles per second) and the conserved quantities' drift from the
+    first cycle.
 
-
-def cycle_table(result, displacement, speed) -> dict:
-    """One row per cycle: blow-by, friction power per ring, LOC per mechanism in g/h and
-    g/kWh of indicated power (IMEP x displacement x cycles per second), land oil, and the
-    oil and gas balances (their drift from zero / from the first cycle).
-
-    displacement [m^3] of one cylinder; speed [rad/s].
+    displacement [m^3] of one cylinder; speed [rad/s]; report: {"loc": {mechanism: key},
+    "columns": {column: (key, scale)}, "balances": {column: key}, "gas": (held, in, out)}
+    (ringfmu.system.wiring.REPORT).
     """
     rows = result["cycles"]
     table = {"cycle [-]": np.arange(1, len(rows) + 1, dtype=float)}
-    for col, (key, scale) in _CYCLE_COLUMNS.items():
+    gas = report.get("gas", ())
+    for col, (key, scale) in report.get("columns", {}).items():
         if rows and key in rows[0]:
             table[col] = np.array([r[key] for r in rows]) * scale
-    for col, key in _BALANCES.items():
+    for col, key in report.get("balances", {}).items():
         if rows and key in rows[0]:
             held = np.array([r[key] for r in rows])
             table[col] = held - held[0]
-    if rows and all(k in rows[0] for k in _GAS):
-        held = np.array([r[_GAS[0]] - r[_GAS[1]] + r[_GAS[2]] for r in rows])
+    if rows and gas and all(k in rows[0] for k in gas):
+        held = np.array([r[gas[0]] - r[gas[1]] + r[gas[2]] for r in rows])
         table["gas_balance_drift [kg]"] = held - held[0]
     if "imep [bar]" in table:
         power_kw = table["imep [bar]"] * 1e5 * displacement * speed / (4 * np.pi) / 1e3
-        for mech in LOC_SOURCES:
+        for mech in report.get("loc", {}):
             col = f"LOC_{mech} [g/h]"
             if col in table:
                 table[f"LOC_{mech} [g/kWh]"] = table[col] / np.where(power_kw > 0, power_kw, np.nan)

@@ -12,78 +12,87 @@ from __future__ import annotations
 import zipfile
 from pathlib import Path
 
+from fmpy import read_model_description
 from lxml import etree
-
-from ..fmi.catalog import UNITS as CATALOG
-from ..fmi.si_units import UNITS as SI
 
 SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 SSV = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
-_TYPES = {float: "Real", int: "Integer", bool: "Boolean", str: "String"}
-_KIND = {"parameter": "parameter", "input": "input", "output": "output"}
+_KINDS = ("parameter", "input", "output")
+_BASE = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
+_PARSE = {"Real": float, "Integer": int, "Boolean": lambda raw: raw == "true", "String": str}
+
+
+def interface(fmu) -> tuple[dict, dict]:
+    """An FMU's variables (name -> fmpy ModelVariable, parameters, inputs and outputs) and
+    its unit definitions (name -> fmpy Unit), from its modelDescription.xml."""
+    md = read_model_description(str(fmu), validate=False)
+    return ({v.name: v for v in md.modelVariables if v.causality in _KINDS},
+            {u.name: u for u in md.unitDefinitions})
 
 
 def _typed(parent, ns, var, value=None):
-    el = etree.SubElement(parent, f"{{{ns}}}{_TYPES[var.type]}")
+    el = etree.SubElement(parent, f"{{{ns}}}{var.type}")
     if value is not None:
-        el.set("value", str(value).lower() if var.type is bool else repr(value) if var.type is float
-               else str(value))
-    if var.type is float and var.unit:
+        el.set("value", str(value).lower() if var.type == "Boolean"
+               else repr(float(value)) if var.type == "Real" else str(value))
+    if var.type == "Real" and var.unit:
         el.set("unit", var.unit)
     return el
 
 
-def _units(parent, names):
-    units = etree.SubElement(parent, f"{{{SSD}}}Units")
-    for name in sorted(names):
-        u = SI[name]
+def _units(parent, ns_units, definitions: dict):
+    units = etree.SubElement(parent, ns_units)
+    for name in sorted(definitions):
+        b = definitions[name].baseUnit
         el = etree.SubElement(units, f"{{{SSC}}}Unit", name=name)
-        base = {k: str(v) for k, v in u.base.items()}
-        if u.factor != 1.0:
-            base["factor"] = repr(u.factor)
-        if u.offset != 0.0:
-            base["offset"] = repr(u.offset)
+        base = {k: str(getattr(b, k)) for k in _BASE if b is not None and getattr(b, k)}
+        if b is not None and b.factor != 1.0:
+            base["factor"] = repr(b.factor)
+        if b is not None and b.offset != 0.0:
+            base["offset"] = repr(b.offset)
         etree.SubElement(el, f"{{{SSC}}}BaseUnit", base)
 
 
-def parameter_set(unit: str, values: dict, name: str) -> bytes:
+def parameter_set(fmu, values: dict, name: str) -> bytes:
     """An .ssv ParameterSet with a unit's parameter values (SI)."""
-    spec = {v.name: v for v in CATALOG[unit].interface}
+    spec, definitions = interface(fmu)
+    unit = Path(fmu).stem
     root = etree.Element(f"{{{SSV}}}ParameterSet", nsmap={"ssv": SSV, "ssc": SSC},
                          version="1.0", name=f"{name}.{unit}")
     params = etree.SubElement(root, f"{{{SSV}}}Parameters")
-    used = set()
+    used = {}
     for key, value in sorted(values.items()):
         var = spec[key]
         p = etree.SubElement(params, f"{{{SSV}}}Parameter", name=key)
         _typed(p, SSV, var, value)
-        if var.type is float and var.unit:
-            used.add(var.unit)
+        if var.type == "Real" and var.unit in definitions:
+            used[var.unit] = definitions[var.unit]
     if used:
-        units = etree.SubElement(root, f"{{{SSV}}}Units")
-        for u in sorted(used):
-            el = etree.SubElement(units, f"{{{SSC}}}Unit", name=u)
-            etree.SubElement(el, f"{{{SSC}}}BaseUnit", {k: str(v) for k, v in SI[u].base.items()})
+        _units(root, f"{{{SSV}}}Units", used)
     return etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
 
 
-def system_description(units, connections, parameter_sets: dict, stop_time: float, name="RingPack"):
-    """SystemStructure.ssd (bytes) for the units in order, their connections and .ssv files."""
+def system_description(fmu_paths: dict, connections, parameter_sets: dict, stop_time: float,
+                       name="RingPack"):
+    """SystemStructure.ssd (bytes) for the units (name -> FMU, in order), their connections
+    and .ssv files."""
     root = etree.Element(f"{{{SSD}}}SystemStructureDescription", nsmap={"ssd": SSD, "ssc": SSC},
                          version="1.0", name=name)
     system = etree.SubElement(root, f"{{{SSD}}}System", name=name)
     elements = etree.SubElement(system, f"{{{SSD}}}Elements")
-    used = set()
+    used = {}
+    units = list(fmu_paths)
     for unit in units:
+        spec, definitions = interface(fmu_paths[unit])
         comp = etree.SubElement(elements, f"{{{SSD}}}Component", name=unit,
                                 type="application/x-fmu-sharedlibrary", source=f"resources/{unit}.fmu")
         conns = etree.SubElement(comp, f"{{{SSD}}}Connectors")
-        for var in CATALOG[unit].interface:
-            c = etree.SubElement(conns, f"{{{SSD}}}Connector", name=var.name, kind=_KIND[var.causality])
+        for var in spec.values():
+            c = etree.SubElement(conns, f"{{{SSD}}}Connector", name=var.name, kind=var.causality)
             _typed(c, SSC, var)
-            if var.type is float and var.unit:
-                used.add(var.unit)
+            if var.type == "Real" and var.unit in definitions:
+                used[var.unit] = definitions[var.unit]
         if unit in parameter_sets:
             binds = etree.SubElement(comp, f"{{{SSD}}}ParameterBindings")
             etree.SubElement(binds, f"{{{SSD}}}ParameterBinding", source=parameter_sets[unit])
@@ -92,12 +101,12 @@ def system_description(units, connections, parameter_sets: dict, stop_time: floa
         if src in units and dst in units:
             etree.SubElement(links, f"{{{SSD}}}Connection", startElement=src, startConnector=out,
                              endElement=dst, endConnector=inp)
-    _units(root, used)
+    _units(root, f"{{{SSD}}}Units", used)
     etree.SubElement(root, f"{{{SSD}}}DefaultExperiment", startTime="0.0", stopTime=repr(stop_time))
     return etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
 
 
-def write_ssp(path, fmu_paths: dict, connections, scenarios=(), stop_time=0.12) -> Path:
+def write_ssp(path, fmu_paths: dict, connections, scenarios=(), stop_time=0.12, name="RingPack") -> Path:
     """Write the .ssp archive; the first scenario's parameter sets are the bound ones.
 
     Parameters
@@ -115,15 +124,13 @@ def write_ssp(path, fmu_paths: dict, connections, scenarios=(), stop_time=0.12) 
     files, bound = {}, {}
     for k, sc in enumerate(scenarios):
         for unit in units:
-            spec = {v.name: v for v in CATALOG[unit].interface}
             # parameters and the start values of inputs (e.g. the crank's speed)
-            values = {n: v for n, v in sc.start_values.get(unit, {}).items()
-                      if spec[n].causality in ("parameter", "input")}
+            values = sc.start_values.get(unit, {})
             ref = f"resources/{sc.path.stem}/{unit}.ssv"
-            files[ref] = parameter_set(unit, values, sc.path.stem)
+            files[ref] = parameter_set(fmu_paths[unit], values, sc.path.stem)
             if k == 0:
                 bound[unit] = ref
-    ssd = system_description(units, connections, bound, stop_time)
+    ssd = system_description(fmu_paths, connections, bound, stop_time, name=name)
     with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
         z.writestr("SystemStructure.ssd", ssd)
         for unit, fmu in fmu_paths.items():
@@ -149,20 +156,19 @@ def read(path, parameter_set: str | None = None):
             binding = comp.find("ssd:ParameterBindings/ssd:ParameterBinding", ns)
             source = (f"resources/{parameter_set}/{name}.ssv" if parameter_set
                       else binding.get("source") if binding is not None else None)
-            starts[name] = _values(name, z.read(source)) if source else {}
+            starts[name] = _values(z.read(source)) if source else {}
         connections = tuple((c.get("startElement"), c.get("startConnector"), c.get("endElement"),
                              c.get("endConnector"))
                             for c in ssd.iterfind(".//ssd:Connections/ssd:Connection", ns))
     return units, connections, starts
 
 
-def _values(unit, ssv: bytes) -> dict:
-    spec = {v.name: v for v in CATALOG[unit].interface}
+def _values(ssv: bytes) -> dict:
+    """{name: value} of an .ssv, typed by its own elements (ssv:Real, ...)."""
     out = {}
     for p in etree.fromstring(ssv).iterfind(f".//{{{SSV}}}Parameter"):
-        var, typed = spec[p.get("name")], p[0]
-        raw = typed.get("value")
-        out[var.name] = (raw == "true" if var.type is bool else var.type(raw))
+        typed = p[0]
+        out[p.get("name")] = _PARSE[etree.QName(typed).localname](typed.get("value"))
     return out
 
 

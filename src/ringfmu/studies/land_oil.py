@@ -21,7 +21,8 @@ from tqdm import tqdm
 
 from .. import MODELS
 from ..fmi.slaves.oil_transport import WEIGHTS
-from ..master import cosim, scenario as sc
+from ..master import cosim
+from ..system import scenario as sc
 from ..physics import hybrid_flow, land_oil, oil as oil_props
 from ..physics.flow_predictor import FlowPredictor
 from ..physics.land_gas import CrossSection
@@ -32,7 +33,7 @@ DEFAULT_SCENARIO = Path(__file__).resolve().parents[3] / "scenarios" / "isuzu_4j
 
 def boundary_cycle(path=DEFAULT_SCENARIO, positive=False, step_deg=1.0, fmu_dir="fmus"):
     """The land's gas boundary over the last of two cycles, through FMI."""
-    s = sc.load(path)
+    s = sc.load_built(path, fmu_dir)
     s = s.subsystem(GAS_UNITS, step_deg=step_deg)
     if positive:
         s.start_values["GasNetwork"] = dict(s.start_values["GasNetwork"], end_gap2=2.0e-3)

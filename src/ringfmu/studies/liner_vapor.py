@@ -18,7 +18,8 @@ import numpy as np
 from tqdm import tqdm
 
 from ..fmi.slaves.liner_vaporization import DEFAULT_SPECIES, DEFAULT_X
-from ..master import cosim, scenario as sc
+from ..master import cosim
+from ..system import scenario as sc
 from ..physics import liner_vapor as lv
 from ..physics import oil as oil_props
 from .land_oil import DEFAULT_SCENARIO
@@ -28,7 +29,7 @@ STROKES = ("intake", "compression", "expansion", "exhaust")
 
 def gas_cycle(path=DEFAULT_SCENARIO, step_deg=1.0, fmu_dir="fmus"):
     """Cylinder pressure, Woschni h and piston position over one cycle, through FMI."""
-    s = sc.load(path)
+    s = sc.load_built(path, fmu_dir)
     units = ["CrankKinematics", "EngineCycle"]
     s = s.subsystem(units, step_deg=step_deg)
     cols = cosim.run(s, fmu_dir=fmu_dir, cycles=1, progress=False)["columns"]

@@ -17,7 +17,8 @@ from pathlib import Path
 import numpy as np
 
 from ..cli import DEFAULT
-from ..master import cosim, results, scenario
+from ..master import cosim, results
+from ..system import scenario
 
 SEGMENT = 1000  # cycles between saved states
 
@@ -40,7 +41,7 @@ def main(argv=None):
     ap.add_argument("--fmus", default="fmus")
     ap.add_argument("--out", default=None)
     args = ap.parse_args(argv)
-    sc = scenario.load(args.scenario)
+    sc = scenario.load_built(args.scenario, args.fmus)
     starts = {u: dict(v) for u, v in sc.start_values.items()}
     starts.setdefault("OilTransport", {}).update(nx=args.land_grid[0], ny=args.land_grid[1])
     sc = replace(sc, start_values=starts, replay=True, slow_step_deg=args.slow_step,
@@ -56,7 +57,7 @@ def main(argv=None):
         done = min(done + SEGMENT, args.cycles)
         res = cosim.run(sc, fmu_dir=args.fmus, cycles=done, trace_cycles=1, save=saved,
                         resume=resume, progress=False)
-        table = results.cycle_table(res, sc.displacement, sc.speed)
+        table = results.cycle_table(res, sc.displacement, sc.speed, sc.report)
         results.write_table(table, out / "cycles.csv")
         print(f"  {done} cycles, {time.perf_counter() - t0:.0f} s", flush=True)
     wall = time.perf_counter() - t0

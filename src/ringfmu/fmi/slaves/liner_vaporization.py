@@ -41,7 +41,7 @@ def _interface():
                   "the dry region)", display_unit="mm", min=1e-4, max=0.3),
         parameter("T_liner_top", 453.15, "K", "Liner temperature at the top ring's TDC",
                   display_unit="degC", min=250.0, max=800.0),
-        parameter("T_liner_bottom", 393.15, "K", "Liner temperature at the bottom of the stroke",
+        parameter("T_liner_bdc1", 393.15, "K", "Liner temperature at the top ring's BDC (z = stroke)",
                   display_unit="degC", min=250.0, max=800.0),
         parameter("species", DEFAULT_SPECIES, None, f"Oil pseudo-species (names the chemicals "
                   f"library knows), comma-separated, 1 to {N_SPECIES}"),
@@ -53,7 +53,7 @@ def _interface():
         parameter("vortex_width", 12.0, "deg", "Circumferential width of the gap vortex region",
                   min=0.0, max=360.0),
         parameter("phi_gap1", 0.0, "deg", "Top ring gap position at t = 0", min=-360.0, max=720.0),
-        parameter("n_nodes", 80, None, "Liner nodes over the stroke", min=10, max=5000),
+        parameter("n_stroke_nodes", 80, None, "Liner nodes over the stroke", min=10, max=5000),
     )
     ins = (
         input_("p_cyl", 1e5, "Pa", "Cylinder pressure", display_unit="bar", min=1.0, max=1e9),
@@ -123,10 +123,10 @@ class LinerVaporization(RingSlave):
         x = np.array([getattr(self, f"x{k}") for k in range(1, len(names) + 1)])
         M = np.array([s.M for s in self.species_data])
         oil = make_oil(self)
-        rho = float(oil_props.density(oil, 0.5 * (self.T_liner_top + self.T_liner_bottom)))
+        rho = float(oil_props.density(oil, 0.5 * (self.T_liner_top + self.T_liner_bdc1)))
         self.fresh = rho * x * M / (x * M).sum()  # [kg/m^3] of each species
-        self.liner = lv.make_liner(self.stroke, self.z_ocr, self.T_liner_top, self.T_liner_bottom,
-                                   math.pi * self.bore, n_z=int(self.n_nodes))
+        self.liner = lv.make_liner(self.stroke, self.z_ocr, self.T_liner_top, self.T_liner_bdc1,
+                                   math.pi * self.bore, n_z=int(self.n_stroke_nodes))
         self.state = lv.initial_vapor_state(self.liner, len(names))
         self._x, self._t, self._phi = self.x_p, 0.0, self.phi_gap1
         self._cycle = (0.0, 0.0, 0.0)  # start time, evaporated at start, last cycle mean

@@ -5,12 +5,12 @@ from ...physics import oil as oil_props
 from ..interface import parameter
 
 OIL = (
-    parameter("nu40", 91.057e-6, None, "Oil kinematic viscosity at 40 degC [m2/s]",
+    parameter("nu40", 91.057e-6, "m2/s", "Oil kinematic viscosity at 40 degC",
               min=1e-7, max=1e-2),
-    parameter("nu100", 14.0e-6, None, "Oil kinematic viscosity at 100 degC [m2/s]",
+    parameter("nu100", 14.0e-6, "m2/s", "Oil kinematic viscosity at 100 degC",
               min=1e-7, max=1e-2),
     parameter("rho40", 866.0, "kg/m3", "Oil density at 40 degC", min=500.0, max=1500.0),
-    parameter("alpha0", 1e-8, None, "Pressure-viscosity coefficient [1/Pa]", min=0.0, max=1e-6),
+    parameter("alpha0", 1e-8, "1/Pa", "Pressure-viscosity coefficient", min=0.0, max=1e-6),
 )
 
 

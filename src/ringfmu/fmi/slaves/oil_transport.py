@@ -46,7 +46,7 @@ def _interface():
         parameter("clearance2", 0.30e-3, "m", "Axial clearance of the second ring in its groove",
                   display_unit="mm", min=1e-6, max=2e-3),
         *OIL,
-        parameter("h_initial", 0.0, "m", "Initial oil film on the land", display_unit="um",
+        parameter("h_land_initial", 0.0, "m", "Initial oil film on the land", display_unit="um",
                   min=0.0, max=1e-4),
         parameter("nx", 600, None, "Cells around the land", min=24, max=20000),
         parameter("ny", 12, None, "Cells along the land", min=2, max=200),
@@ -147,7 +147,7 @@ class OilTransport(RingSlave):
             self.predictor = FlowPredictor(self._weights_path())
         self.fields = hybrid_flow.FieldMemo(self.land, self.weights, self.predictor)
         self.oil = make_oil(self)
-        self.film = land_oil.initial_state(self.land, self.h_initial)
+        self.film = land_oil.initial_state(self.land, self.h_land_initial)
         self._used = False
         edges = np.linspace(0, self.land.nx, N_SECTORS + 1).round().astype(int)
         self._sectors = edges[:-1], np.diff(edges)

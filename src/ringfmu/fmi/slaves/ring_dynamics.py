@@ -29,6 +29,7 @@ _RINGS = ((2.5e-3, 3.4e-3, 2.7e-3, 4.0e-3, 15.0, 0.0, 0.0),
           (3.0e-3, 2.4e-3, 3.3e-3, 3.0e-3, 35.0, 0.0, 0.0))
 _C_LAND = (0.35e-3, 0.30e-3, 0.25e-3)
 _GAPS_DEG = (0.0, 120.0, 240.0)
+_END_GAPS = (0.45e-3, 0.7e-3, 0.5e-3)  # as the gas network's
 N_ORDERS = 4
 #: gas load levels of the conformability maps, as multiples of the ring's tension load
 #: (negative: face pressure above back pressure) and of h * 1 bar up to 300 bar
@@ -55,7 +56,8 @@ def _ring_params():
             parameter(f"free_gap{i}", 0.0, "m", f"Free gap of ring {i}; > 0 sets the tangential "
                       f"force of a thin curved beam closed to end_gap{i}", display_unit="mm",
                       min=0.0, max=0.1),
-            parameter(f"end_gap{i}", 0.4e-3, "m", f"Closed end gap of ring {i}", display_unit="mm",
+            parameter(f"end_gap{i}", _END_GAPS[i - 1], "m", f"End gap of ring {i} closed in the bore, "
+                      f"at 20 degC", display_unit="mm",
                       min=0.0, max=0.01),
             parameter(f"youngs_modulus{i}", 1.15e11, "Pa", f"Young's modulus of ring {i}",
                       min=1e9, max=5e11),
@@ -63,7 +65,7 @@ def _ring_params():
                       max=30000.0),
             parameter(f"pretwist{i}", tw, "rad", f"Static twist of ring {i}, + inner edge up",
                       display_unit="deg", min=-0.1, max=0.1),
-            parameter(f"face_offset{i}", e, "m", f"Face load centre of ring {i} below its centroid",
+            parameter(f"load_offset{i}", e, "m", f"Face load centre of ring {i} below its centroid",
                       display_unit="mm", min=-0.01, max=0.01),
             parameter(f"phi_gap{i}", _GAPS_DEG[i - 1], "deg", f"Gap position of ring {i} from "
                       f"the thrust side", min=0.0, max=360.0),
@@ -140,8 +142,8 @@ class RingDynamics(RingSlave):
     interface = (
         BORE,
         *_ring_params(),
-        parameter("flank_viscosity", 5e-3, None, "Viscosity of the oil on the groove flanks "
-                  "[Pa s]; 0 = no squeeze damping", min=0.0, max=10.0),
+        parameter("flank_viscosity", 5e-3, "Pa.s", "Viscosity of the oil on the groove flanks; "
+                  "0 = no squeeze damping", min=0.0, max=10.0),
         parameter("flank_roughness", 1e-6, "m", "Composite roughness of ring and groove flanks",
                   display_unit="um", min=1e-8, max=1e-4),
         parameter("flank_oil", 3e-6, "m", "Oil film on the groove flanks; the squeeze film forms "
@@ -199,7 +201,7 @@ class RingDynamics(RingSlave):
         return ra.RingSection(
             bore=self.bore, height=h, width=w, clearance=getattr(self, f"groove_width{i}") - h,
             density=getattr(self, f"density{i}"), youngs_modulus=E, tangential_force=ft,
-            pretwist=getattr(self, f"pretwist{i}"), face_offset=getattr(self, f"face_offset{i}"),
+            pretwist=getattr(self, f"pretwist{i}"), face_offset=getattr(self, f"load_offset{i}"),
             flank_viscosity=self.flank_viscosity, flank_roughness=self.flank_roughness,
             flank_oil=self.flank_oil, flank_wetted=self.flank_wetted)
 

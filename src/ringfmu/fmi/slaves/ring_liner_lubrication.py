@@ -54,7 +54,7 @@ def _params():
                   display_unit="mm", min=1e-4, max=100.0),
         parameter("sigma", 0.224e-6, "m", "Composite rms roughness (seed 004 Table 4)",
                   display_unit="um", min=1e-9, max=1e-5),
-        parameter("eta", 1.114e12, None, "Asperity summit density [1/m2]", min=1e6, max=1e16),
+        parameter("eta", 1.114e12, "1/m2", "Asperity summit density", min=1e6, max=1e16),
         parameter("beta", 0.2e-6, "m", "Asperity summit radius", display_unit="um", min=1e-9, max=1e-2),
         parameter("E_composite", ring_liner.Surfaces().E_c, "Pa", "Composite elastic modulus E'",
                   min=1e8, max=1e13),
@@ -64,7 +64,7 @@ def _params():
                   display_unit="degC", min=250.0, max=800.0),
         parameter("T_liner_bottom", 393.15, "K", "Liner temperature at the oil ring's BDC",
                   display_unit="degC", min=250.0, max=800.0),
-        parameter("h_initial", 1e-6, "m", "Initial oil film on the liner", display_unit="um",
+        parameter("h_liner_initial", 1e-6, "m", "Initial oil film on the liner", display_unit="um",
                   min=0.0, max=1e-4),
         parameter("h_flood", 20e-6, "m", "Oil the crankcase offers the oil ring on the upstroke",
                   display_unit="um", min=0.0, max=1e-3),
@@ -72,7 +72,7 @@ def _params():
                   display_unit="um", min=0.0, max=1e-3),
         parameter("streak_width", 0.5e-3, "m", "Width of the streak (about the oil ring gap)",
                   display_unit="mm", min=1e-5, max=0.05),
-        parameter("n_nodes", 600, None, "Liner nodes over the ring travel", min=20, max=20000),
+        parameter("n_liner_nodes", 600, None, "Liner nodes over the ring travel", min=20, max=20000),
         parameter("tracks", "both", None, "Liner tracks simulated: both, or only the base track "
                   "or only the streak.  They share nothing, so the outputs of a base-only and a "
                   "streak-only run add up to those of both (a gap sweep simulates the base track "
@@ -166,13 +166,16 @@ class RingLinerLubrication(RingSlave):
                       liner_oil.RingFaces(self.z_ring3, (land, land)))
         self.surfaces = ring_liner.Surfaces(self.sigma, self.eta, self.beta, self.E_composite, self.zeta)
         z_max = self.z_ring3 + 1.05 * self.stroke + 2e-3
-        n = int(self.n_nodes)
+        n = int(self.n_liner_nodes)
         circ = math.pi * self.bore
+        # the liner's linear profile reaches T_liner_bottom at the oil ring's BDC
+        T_end = self.T_liner_top + (self.T_liner_bottom - self.T_liner_top) * z_max / (
+            self.z_ring3 + self.stroke)
         self.liner = liner_oil.Liner(z_max=z_max, n_nodes=n, T_top=self.T_liner_top,
-                                     T_bottom=self.T_liner_bottom,
+                                     T_bottom=T_end,
                                      track_widths=(circ - self.streak_width, self.streak_width),
                                      h_flood=self.h_flood, h_streak=self.h_streak)
-        self.film = liner_oil.initial_state(self.liner, self.h_initial)
+        self.film = liner_oil.initial_state(self.liner, self.h_liner_initial)
         self._tracks = _TRACKS[self.tracks]
         # an output counts the tracks simulated: the others' widths are 0 in its sums
         self._widths = np.array([w if t in self._tracks else 0.0

@@ -1,0 +1,113 @@
+"""Each unit's parameter set derived from the ring-pack description, in one place.
+
+Where two units take the same fact, both get it from here: the axial clearances
+(groove width - ring height), the ring positions on the liner (``z_ring*``, ``z_ocr``),
+the hot end gaps, the liner temperatures each unit's liner needs, the second land's
+geometry.  The values are SI, keyed by the FMU variable names.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..physics import oil as oil_props
+from .description import (T_COLD, Description, hot_end_gap, liner_at_rings,
+                          liner_temperature, ring_centre)
+
+_KINEMATICS = ("bore", "stroke", "rod_length", "pin_offset", "compression_ratio")
+
+
+def _oil(d: Description) -> dict:
+    return {k: d["oil"][k] for k in ("nu40", "nu100", "rho40", "alpha0")}
+
+
+def flank_viscosity(d: Description) -> float:
+    """Dynamic viscosity of the oil on the groove flanks [Pa s]: the oil of the description
+    (physics.oil, seed 003 Eq. 4-7) at the mean temperature of the three lands."""
+    oil = oil_props.from_viscosity_grades(**_oil(d))
+    T = float(np.mean([d[f"land{i}"]["temperature"] for i in (1, 2, 3)]))
+    return float(oil_props.viscosity(oil, T))
+
+
+def gas_network(d: Description) -> dict:
+    p = {"bore": d["engine"]["bore"], "drain_area": d["drain"]["area"],
+         "alpha_ring": d["ring1"]["thermal_expansion"], "alpha_bore": d["liner"]["thermal_expansion"],
+         "T_liner": liner_at_rings(d), "T_ref": T_COLD}
+    for i in (1, 2, 3):
+        ring, groove, land = d[f"ring{i}"], d[f"groove{i}"], d[f"land{i}"]
+        p.update({f"h_land{i}": land["height"], f"c_land{i}": land["clearance"],
+                  f"chamfer{i}": land["chamfer"], f"T_land{i}": land["temperature"],
+                  f"height{i}": ring["height"], f"width{i}": ring["width"],
+                  f"clearance{i}": groove["width"] - ring["height"],
+                  f"groove_depth{i}": groove["depth"], f"end_gap{i}": ring["end_gap"],
+                  f"gap_depth{i}": ring["gap_depth"]})
+    return p
+
+
+def ring_dynamics(d: Description) -> dict:
+    p = {"bore": d["engine"]["bore"], "flank_viscosity": flank_viscosity(d)}
+    for i in (1, 2, 3):
+        ring, groove = d[f"ring{i}"], d[f"groove{i}"]
+        p.update({f"height{i}": ring["height"], f"width{i}": ring["width"],
+                  f"groove_width{i}": groove["width"], f"groove_depth{i}": groove["depth"],
+                  f"c_land{i}": d[f"land{i}"]["clearance"], f"end_gap{i}": ring["end_gap"],
+                  f"youngs_modulus{i}": ring["youngs_modulus"], f"density{i}": ring["density"],
+                  f"pretwist{i}": ring["pretwist"], f"phi_gap{i}": d["gaps"][f"ring{i}"],
+                  # the film's load acts near the barrel minimum (symmetric parabolic face)
+                  f"load_offset{i}": ring.get("face_offset", 0.0),
+                  f"free_gap{i}": ring["free_gap"] or 0.0})
+        if ring["tangential_force"] is not None:
+            p[f"tangential_force{i}"] = ring["tangential_force"]
+    for k in range(1, 5):  # unused terms have no amplitude
+        order, amp, phase = (d.distortion[k - 1] if k <= len(d.distortion) else (k + 1, 0.0, 0.0))
+        p.update({f"dist_order{k}": order, f"dist_amp{k}": amp, f"dist_phase{k}": phase})
+    return p
+
+
+def ring_liner_lubrication(d: Description) -> dict:
+    p = {"bore": d["engine"]["bore"], "stroke": d["engine"]["stroke"], **_oil(d),
+         "T_liner_top": d["liner"]["T_top"], "T_liner_bottom": d["liner"]["T_bottom"],
+         "ocr_land_width": d["ring3"]["land_width"], "ocr_land_radius": d["ring3"]["land_radius"],
+         # the streak behind the oil ring is as wide as its gap is open
+         "streak_width": hot_end_gap(d, 3)}
+    for i in (1, 2, 3):
+        p[f"z_ring{i}"] = ring_centre(d, i)
+    for i in (1, 2):
+        ring = d[f"ring{i}"]
+        p.update({f"face_width{i}": ring["face_width"], f"face_radius{i}": ring["face_radius"],
+                  f"face_offset{i}": ring["face_offset"]})
+    return p
+
+
+def oil_transport(d: Description) -> dict:
+    land = d["land2"]
+    return {"bore": d["engine"]["bore"], "h_land2": land["height"], "c_land2": land["clearance"],
+            "chamfer_top": land["chamfer"], "chamfer_bottom": land["chamfer"],
+            "gap_width1": hot_end_gap(d, 1),
+            "clearance2": d["groove2"]["width"] - d["ring2"]["height"], **_oil(d)}
+
+
+def liner_vaporization(d: Description) -> dict:
+    stroke = d["engine"]["stroke"]
+    p = {"bore": d["engine"]["bore"], "stroke": stroke, "z_ocr": ring_centre(d, 3), **_oil(d),
+         "T_liner_top": d["liner"]["T_top"], "T_liner_bdc1": liner_temperature(d, stroke),
+         "species": ", ".join(d.species), "phi_gap1": d["gaps"]["ring1"]}
+    p.update({f"x{k}": x for k, x in enumerate(d.fractions, 1)})
+    return p
+
+
+#: unit -> its parameters from the description; units not named take none
+DERIVED = {
+    "CrankKinematics": lambda d: {k: d["engine"][k] for k in _KINEMATICS},
+    "EngineCycle": lambda d: {**{k: d["engine"][k] for k in _KINEMATICS}, "speed": d["engine"]["speed"]},
+    "GasNetwork": gas_network,
+    "RingDynamics": ring_dynamics,
+    "RingLinerLubrication": ring_liner_lubrication,
+    "OilTransport": oil_transport,
+    "LinerVaporization": liner_vaporization,
+    "Crankshaft": lambda d: {"bore": d["engine"]["bore"]},
+}
+
+
+def unit_parameters(d: Description, units) -> dict:
+    """{unit: {variable: SI value}} for the ringfmu units among ``units``."""
+    return {u: DERIVED[u](d) for u in units if u in DERIVED}

@@ -1,0 +1,72 @@
+"""The ring pack's system, as data: its default units, how they are coupled, which of
+them step slowly, and what a run reports per cycle (the master takes all of it from the
+scenario and the .ssp, and knows nothing of the ring pack itself)."""
+
+#: the units a scenario runs unless its [system] units says otherwise, in coupling order
+DEFAULT_SYSTEM = ("CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics",
+                  "RingLinerLubrication", "OilTransport", "LinerVaporization")
+#: units that may step slower than the crank-angle step and take replayed inputs
+SLOW_UNITS = ("OilTransport", "LinerVaporization")
+#: the coupling of the present units: (source unit, output, target unit, input)
+CONNECTIONS = (
+    ("CrankKinematics", "theta", "EngineCycle", "theta"),
+    ("EngineCycle", "p_cyl", "GasNetwork", "p_cyl"),
+    ("EngineCycle", "T_gas", "GasNetwork", "T_cyl"),
+    ("CrankKinematics", "a_p", "RingDynamics", "a_p"),
+    *((("GasNetwork", f"p_{side}{i}", "RingDynamics", f"p_{side}{i}")
+       for i in (1, 2, 3) for side in ("above", "below", "behind"))),
+    # ring positions go back to the gas network: it uses them one step later (Gauss-Seidel)
+    *((("RingDynamics", f"{q}{i}", "GasNetwork", f"{q}{i}") for i in (1, 2, 3)
+       for q in ("lift", "twist"))),
+    ("CrankKinematics", "x_p", "RingLinerLubrication", "x_p"),
+    *((("RingDynamics", f"F_radial{i}", "RingLinerLubrication", f"F_radial{i}") for i in (1, 2, 3))),
+    *((("GasNetwork", f"p_{side}{i}", "RingLinerLubrication", f"p_{side}{i}")
+       for i in (1, 2, 3) for side in ("above", "below"))),
+    *((("RingDynamics", f"{q}_ocr{i}", "RingLinerLubrication", f"{q}_ocr{i}") for i in (1, 2)
+       for q in ("q", "clearance"))),
+    # friction goes back to the ring dynamics one step later
+    *((("RingLinerLubrication", f"F_fric{i}", "RingDynamics", f"F_fric{i}") for i in (1, 2, 3))),
+    # the second land: gas from the network, oil the top ring scrapes down onto it
+    *((("GasNetwork", q, "OilTransport", q) for q in (
+        "mdot_gap1", "mdot_gap2", "mdot_lower1", "mdot_upper2", "p_crown", "p_land2", "T_gas_land2"))),
+    ("CrankKinematics", "a_p", "OilTransport", "a_p"),
+    ("RingDynamics", "lift2", "OilTransport", "lift2"),
+    ("RingLinerLubrication", "mdot_to_land2", "OilTransport", "mdot_supply"),
+    # evaporation from the exposed liner: the cylinder gas, the film the rings leave
+    ("EngineCycle", "p_cyl", "LinerVaporization", "p_cyl"),
+    ("EngineCycle", "T_gas", "LinerVaporization", "T_gas"),
+    ("EngineCycle", "w_gas", "LinerVaporization", "w_gas"),
+    ("CrankKinematics", "x_p", "LinerVaporization", "x_p"),
+    *((("RingLinerLubrication", f"h_liner{k}", "LinerVaporization", f"h_liner{k}") for k in range(1, 9))),
+    # the engine around the ring pack (when a scenario includes the Crankshaft): the gas
+    # torque and the rings' friction set the speed the crank turns at
+    ("Crankshaft", "omega", "CrankKinematics", "omega"),
+    ("EngineCycle", "p_cyl", "Crankshaft", "p_cyl"),
+    ("CrankKinematics", "v_p", "Crankshaft", "v_p"),
+    *((("RingLinerLubrication", f"P_fric{i}", "Crankshaft", f"P_fric{i}") for i in (1, 2, 3))),
+)
+
+#: the unit outputs giving LOC per mechanism [kg/s]
+LOC_SOURCES = {"up_scraping": "RingLinerLubrication.mdot_up_scrape1",
+               "reverse_flow": "OilTransport.mdot_loc_gap1",
+               "vaporization": "LinerVaporization.mdot_vap"}
+#: per-cycle table: column -> (source key in the cycle means, scale to the column's unit)
+CYCLE_COLUMNS = {
+    "blowby [g/h]": ("GasNetwork.blowby", 3.6e6),
+    "blowby_std [L/min]": ("GasNetwork.blowby_std", 6e4),
+    **{f"P_fric{i} [W]": (f"RingLinerLubrication.P_fric{i}", 1.0) for i in (1, 2, 3)},
+    **{f"LOC_{mech} [g/h]": (key, 3.6e6) for mech, key in LOC_SOURCES.items()},
+    "oil_land2 [mg]": ("OilTransport.m_oil_land2@end", 1e6),
+    "oil_released_land2 [g/h]": ("OilTransport.mdot_release", 3.6e6),
+    "imep [bar]": ("EngineCycle.imep@end", 1e-5),
+}
+#: conserved quantities at the end of each cycle, reported as their drift from the first
+#: cycle's value (round-off only): the units' oil accounts (held + released - supplied)
+BALANCES = {"oil_balance_land2_drift [kg]": "OilTransport.m_balance@end",
+             "oil_balance_liner_drift [kg]": "RingLinerLubrication.m_balance@end",
+             "oil_balance_vapor_drift [kg]": "LinerVaporization.m_balance@end"}
+#: gas in the network minus what came from the cylinder and left as blow-by: constant
+GAS_BALANCE = ("GasNetwork.m_network@end", "GasNetwork.m_from_cylinder@end", "GasNetwork.m_blowby@end")
+
+#: what the master reports per cycle (master.results.cycle_table)
+REPORT = {"loc": LOC_SOURCES, "columns": CYCLE_COLUMNS, "balances": BALANCES, "gas": GAS_BALANCE}

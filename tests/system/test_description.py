@@ -1,0 +1,151 @@
+"""The ring-pack description: every unit's parameters from one set of facts, read
+strictly, refused when it contradicts itself."""
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from ringfmu.cli import main
+from ringfmu.system import derive, description, scenario, wiring
+from ringfmu.system.values import ScenarioError
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENARIOS = sorted((ROOT / "scenarios").glob("*.toml"))
+DEFAULT = ROOT / "scenarios" / "isuzu_4jj1_2000rpm.toml"
+
+
+def _variant(tmp_path, old, new, name="variant.toml"):
+    text = DEFAULT.read_text()
+    assert old in text, old
+    path = tmp_path / name
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+@pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
+def test_units_that_share_a_parameter_name_get_one_value(fmu_dir, path):
+    """The fault that stopped the seed 004 scenarios: one fact, two values on two units."""
+    sc = scenario.load(path, fmu_dir)
+    seen = {}
+    for unit, values in sc.start_values.items():
+        for name, value in values.items():
+            seen.setdefault(name, {})[unit] = value
+    for name, by_unit in seen.items():
+        assert len(set(by_unit.values())) == 1, (name, by_unit)
+
+
+def test_derived_positions_and_clearances_follow_the_drawing(fmu_dir):
+    """z from the top ring's upper flank: ring 2's centre lies below ring 1's by half of
+    ring 1, the second land, groove 2 less half of ring 2; clearances are groove - ring."""
+    sc = scenario.load(DEFAULT, fmu_dir)
+    rll, gn, ot, lv = (sc.start_values[u] for u in ("RingLinerLubrication", "GasNetwork",
+                                                     "OilTransport", "LinerVaporization"))
+    rd = sc.start_values["RingDynamics"]
+    assert rll["z_ring1"] == pytest.approx(0.5 * gn["height1"])
+    assert rll["z_ring2"] - rll["z_ring1"] == pytest.approx(
+        0.5 * gn["height1"] + gn["h_land2"] + rd["groove_width2"] - 0.5 * gn["height2"])
+    assert rll["z_ring3"] - rll["z_ring2"] == pytest.approx(
+        0.5 * gn["height2"] + gn["h_land3"] + rd["groove_width3"] - 0.5 * gn["height3"])
+    assert lv["z_ocr"] == rll["z_ring3"]
+    for i in (1, 2, 3):
+        assert gn[f"clearance{i}"] == pytest.approx(rd[f"groove_width{i}"] - rd[f"height{i}"])
+    assert ot["clearance2"] == gn["clearance2"] and ot["h_land2"] == gn["h_land2"]
+
+
+def test_hot_end_gap_is_the_cold_gap_plus_the_bore_growing_more_than_the_ring(fmu_dir):
+    """Limit case: ring and liner at 20 degC keep the cold gap; a hotter liner opens it."""
+    d = description.from_toml(scenario.read_toml(DEFAULT), "default")
+    cold = description.Description({**d.values, "liner": dict(d["liner"], T_top=293.15, T_bottom=293.15),
+                                    **{f"land{i}": dict(d[f"land{i}"], temperature=293.15) for i in (1, 2, 3)}})
+    assert description.hot_end_gap(cold, 1) == pytest.approx(d["ring1"]["end_gap"], abs=1e-15)
+    hot_liner = description.Description({**cold.values, "liner": dict(d["liner"], T_top=393.15, T_bottom=393.15)})
+    # ring at the mean of land (20 degC) and liner (120 degC): pi B (a_b 100 - a_r 50)
+    grow = math.pi * d["engine"]["bore"] * (11.0e-6 * 100.0 - 11.5e-6 * 50.0)
+    assert description.hot_end_gap(hot_liner, 1) - d["ring1"]["end_gap"] == pytest.approx(grow, rel=1e-9)
+
+
+def test_flank_oil_is_thinner_than_at_40_degC():
+    d = description.from_toml(scenario.read_toml(DEFAULT), "default")
+    mu40 = d["oil"]["nu40"] * d["oil"]["rho40"]
+    assert 0.0 < derive.flank_viscosity(d) < mu40
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ('[groove1]\nwidth = "2.7 mm"', '[groove1]\nwidth = "2.4 mm"',
+     r"\[ring1\] height = 2.5 mm does not fit \[groove1\] width = 2.4 mm"),
+    ('[groove2]\nwidth = "2.3 mm"\ndepth = "4.0 mm"', '[groove2]\nwidth = "2.3 mm"\ndepth = "2.9 mm"',
+     r"\[ring2\] width = 3.4 mm bottoms in its groove: \[groove2\] depth = 2.9 mm"),
+    ('[drain]', '[piston]\ncompression_height = "30 mm"\n\n[drain]',
+     r"ring belt .* = 31.3 mm does not fit \[piston\] compression_height = 30 mm"),
+    ('end_gap = "0.45 mm"', 'end_gap = "0.05 mm"', r"\[ring1\] end_gap = 0.05 mm closes hot"),
+    ('tangential_force = "15 N"', 'tangential_force = "15 N"\nfree_gap = "10 mm"',
+     r"\[ring1\] needs exactly one of tangential_force and free_gap"),
+    ('nu100 = "14.0 mm2/s"', 'nu100 = "95 mm2/s"', r"nu100 = 9.5e-05 m2/s must be below nu40"),
+])
+def test_a_description_that_contradicts_itself_is_refused_naming_both_values(
+        fmu_dir, tmp_path, old, new, message):
+    with pytest.raises(ScenarioError, match=message):
+        scenario.load(_variant(tmp_path, old, new), fmu_dir)
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ('speed = "2000 rpm"', "speed = 1800", r"\[engine\] speed = 1800 has no unit"),
+    ('bore = "95.4 mm"', 'bore = "95.4mm"', r"\[engine\] bore = '95.4mm' is not \"number unit\""),
+    ('bore = "95.4 mm"', 'bore = "95.4 furlong"', r"unit 'furlong' is not one of m, mm, um"),
+    ("cycles = 2", 'cycles = "two"', r"\[run\] cycles = 'two' is not a whole number"),
+    ("cycles = 2", "cycles = 0", r"\[run\] cycles = 0 is not a whole number in \[1, "),
+    ("cycles = 2", "cycles = 2\ncylces = 3", r"\[run\]: unknown key 'cylces'; valid: cycles"),
+    ('bore = "95.4 mm"', 'bore = "95.4 mm"\nbroe = "1 mm"', r"\[engine\]: unknown key 'broe'"),
+    ("[drain]", "[drian]\narea = \"1 mm2\"\n\n[drain]", r"top level: unknown key 'drian'"),
+    ('T_wall = "450 K"', 'T_wal = "450 K"', r"\[units.EngineCycle\]: unknown key 'T_wal'"),
+    ('T_wall = "450 K"', 'T_wall = 450.0', r"\[units.EngineCycle\] T_wall = 450.0 has no unit"),
+    ('T_wall = "450 K"', 'T_wall = "450 K"\n\n[units.GasNetwork]\nh_land2 = "4 mm"',
+     r"\[units.GasNetwork\] h_land2 is derived from the ring-pack description"),
+    ('[ring1]\nheight = "2.5 mm"\n', '[ring1]\n', r"\[ring1\] height is missing"),
+    ('name = "', 'name = = "', r"variant.toml: TOML syntax error"),
+])
+def test_scenario_mistakes_are_one_line_naming_the_file_and_key(fmu_dir, tmp_path, old, new, message):
+    path = _variant(tmp_path, old, new)
+    with pytest.raises(ScenarioError, match=message) as err:
+        scenario.load(path, fmu_dir)
+    assert str(path) in str(err.value) and "\n" not in str(err.value)
+
+
+def test_the_command_line_prints_one_line_and_no_traceback(fmu_dir, tmp_path, capsys):
+    path = _variant(tmp_path, 'speed = "2000 rpm"', "speed = 1800")
+    assert main(["--dest", str(fmu_dir), "simulate", str(path), "--cycles", "1", "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "speed = 1800 has no unit" in err[0]
+    assert main(["simulate", str(tmp_path), "--dest", str(fmu_dir)]) == 2  # a directory
+    assert "is a directory" in capsys.readouterr().err
+
+
+def test_an_engine_system_takes_its_ring_pack_from_another_scenario(fmu_dir, tmp_path):
+    engine = scenario.load(ROOT / "scenarios" / "engine_system_isuzu.toml", fmu_dir)
+    pack = scenario.load(DEFAULT, fmu_dir)
+    for unit in ("GasNetwork", "RingDynamics", "RingLinerLubrication"):
+        assert engine.start_values[unit] == pack.start_values[unit]
+    both = tmp_path / "both.toml"
+    both.write_text('ring_pack = "x.toml"\n[drain]\narea = "1 mm2"\n')
+    with pytest.raises(ScenarioError, match=r"restates \[drain\]"):
+        scenario.load(both, fmu_dir)
+
+
+def test_the_master_imports_neither_the_fmi_layer_nor_the_physics():
+    code = ("import sys, ringfmu.master.cosim, ringfmu.master.ssp, ringfmu.master.results, "
+            "ringfmu.master.scenario, ringfmu.master.unpacked, ringfmu.master.ordering\n"
+            "print(sorted(m for m in sys.modules if m.startswith(('ringfmu.fmi', 'ringfmu.physics', "
+            "'ringfmu.system', 'pythonfmu', 'numba', 'torch'))))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+
+
+def test_the_wiring_names_only_ports_the_units_declare(fmu_dir):
+    from ringfmu.master import ssp
+
+    ports = {u: ssp.interface(fmu_dir / f"{u}.fmu")[0] for u in
+             {c[0] for c in wiring.CONNECTIONS} | {c[2] for c in wiring.CONNECTIONS}}
+    for src, out, dst, inp in wiring.CONNECTIONS:
+        assert ports[src][out].causality == "output" and ports[dst][inp].causality == "input"
