@@ -5,7 +5,8 @@ import argparse
 import sys
 from pathlib import Path
 
-SCENARIOS = Path(__file__).resolve().parents[2] / "scenarios"
+from . import MODELS, SCENARIOS
+
 DEFAULT = SCENARIOS / "isuzu_4jj1_2000rpm.toml"
 ENGINE_SYSTEM = SCENARIOS / "engine_system_isuzu.toml"
 
@@ -53,7 +54,7 @@ def _simulate(args):
     ensure_built(args.dest)
     sc = scenario.load(args.scenario, args.dest)
     # the master steps the system as an SSP: the same file other tools load
-    paths = cosim.fmu_paths(args.dest, sc.units)
+    paths = cosim.fmu_paths(args.dest, sc.units, sc.fmu_files)
     system = ssp.write_ssp(Path(args.dest) / f"{sc.path.stem}.ssp", {u: paths[u] for u in sc.units},
                            sc.connections, [sc])
     sc = run_scenario.from_ssp(sc, system)
@@ -171,7 +172,7 @@ def main(argv=None) -> int:
     p.set_defaults(func=_sweep)
     p = command("train-flowfield", help="regenerate the land-CFD data and the flow-field "
                        "predictor's weights (seeded)")
-    p.add_argument("--out", default=str(Path(__file__).resolve().parents[2] / "models"),
+    p.add_argument("--out", default=str(MODELS),
                    help="folder of the weights and model card (default: models/)")
     p.add_argument("--n-train", type=int, default=800)
     p.add_argument("--n-test", type=int, default=60)

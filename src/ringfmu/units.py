@@ -1,4 +1,4 @@
-"""SI units of the FMI interface and their display units (DESIGN.md conventions).
+"""SI units of the FMI interface and their display units (docs/DESIGN.md conventions).
 
 Each unit lists its exponents of the SI base units (FMI 2.0 BaseUnit) and a factor
 and offset to them; each display unit gives ``display = factor * value + offset``

@@ -206,7 +206,7 @@ def lubrication(unit):
 
 @pytest.mark.parametrize("values, text", [
     (dict(sigma=-1e-7), "sigma = -1e-07 m is outside the valid range"),
-    (dict(nu40=-1e-5), "nu40 = -1e-05 is outside the valid range"),
+    (dict(nu40=-1e-5), "nu40 = -1e-05 m2/s is outside the valid range"),
 ])
 def test_negative_roughness_or_viscosity_is_refused(lubrication, values, text):
     assert _error_status(lambda: lubrication.set(**values)) == 3

@@ -174,9 +174,11 @@ def prepare(name, md, fmu: FMU2Slave, start_values) -> Unit:
     return Unit(name, fmu, variables, [v.name for v in outs], [v.valueReference for v in outs])
 
 
-def fmu_paths(fmu_dir, units) -> dict:
-    """Unit -> ``fmu_dir/<unit>.fmu`` (building them is the caller's job: ringfmu build)."""
-    paths = {u: Path(fmu_dir) / f"{u}.fmu" for u in units}
+def fmu_paths(fmu_dir, units, given=None) -> dict:
+    """Unit -> its FMU: ``given[unit]``, else ``fmu_dir/<unit>.fmu`` (building them is the
+    caller's job: ringfmu build)."""
+    given = given or {}
+    paths = {u: Path(given[u]) if u in given else Path(fmu_dir) / f"{u}.fmu" for u in units}
     missing = [str(p) for p in paths.values() if not p.is_file()]
     if missing:
         raise FileNotFoundError(f"no FMU {', '.join(missing)}; build the units first (ringfmu build)")
@@ -199,7 +201,7 @@ class Master:
         if driver is not None and abs(driver.step_deg - scenario.step_deg) > 1e-12:
             raise ValueError(f"driver recorded at {driver.step_deg:g} deg cannot drive a run at "
                              f"{scenario.step_deg:g} deg")
-        paths = paths or fmu_paths(fmu_dir, scenario.units)
+        paths = paths or fmu_paths(fmu_dir, scenario.units, scenario.fmu_files)
         self.units: list[Unit] = []
         opener = opener or _open  # a test may put an in-process reference behind the same calls
         for name in scenario.units:

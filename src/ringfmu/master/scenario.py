@@ -35,6 +35,8 @@ class Scenario:
     #: what a cycle row reports (master.results.cycle_table): LOC sources, columns, balances
     report: dict = field(default_factory=dict)
     displacement: float = 0.0  # swept volume of the cylinder [m^3], for g/kWh
+    #: FMU files of units that are not in the FMU folder (e.g. FMUs not built by ringfmu)
+    fmu_files: dict = field(default_factory=dict)
 
     def __post_init__(self):
         if not self.slow_step_deg:

@@ -1,1 +1,1 @@
-"""Pure numpy/scipy physics models, SI units, no FMI and no I/O (DESIGN.md layers)."""
+"""Pure numpy/scipy physics models, SI units, no FMI and no I/O (docs/DESIGN.md layers)."""

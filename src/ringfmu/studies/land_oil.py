@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
-from .. import MODELS
+from .. import MODELS, SCENARIOS
 from ..fmi.slaves.oil_transport import WEIGHTS
 from ..master import cosim
 from ..system import scenario as sc
@@ -28,7 +28,7 @@ from ..physics.flow_predictor import FlowPredictor
 from ..physics.land_gas import CrossSection
 
 GAS_UNITS = ("CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics")
-DEFAULT_SCENARIO = Path(__file__).resolve().parents[3] / "scenarios" / "isuzu_4jj1_2000rpm.toml"
+DEFAULT_SCENARIO = SCENARIOS / "isuzu_4jj1_2000rpm.toml"
 
 
 def boundary_cycle(path=DEFAULT_SCENARIO, positive=False, step_deg=1.0, fmu_dir="fmus"):

@@ -42,12 +42,12 @@ def read_toml(path) -> dict:
         raise ScenarioError(f"{path}: not a text (UTF-8) file") from None
 
 
-def interfaces(units, fmu_dir) -> dict:
-    """{unit: {variable name: fmpy ModelVariable}} and each unit's display units, from the
-    built FMUs' modelDescription.xml."""
+def interfaces(units, fmu_dir, given=None) -> dict:
+    """{unit: ({variable name: fmpy ModelVariable}, its display units)}, from the FMUs'
+    modelDescription.xml (``given[unit]``, else ``fmu_dir/<unit>.fmu``)."""
     out = {}
     for unit in units:
-        fmu = Path(fmu_dir) / f"{unit}.fmu"
+        fmu = Path(given[unit]) if unit in (given or {}) else Path(fmu_dir) / f"{unit}.fmu"
         if not fmu.is_file():
             raise ScenarioError(f"{fmu}: no such FMU; build the units first (ringfmu build)")
         md = read_model_description(str(fmu), validate=False)
@@ -86,6 +86,37 @@ def unit_settings(path, sections, units, known, derived) -> dict:
             out[unit][key] = _setting(variables[key], raw, f"{path}: [units.{unit}] {key}",
                                       displays, path.parent)
     return out
+
+
+def _foreign_fmus(path, table, units) -> dict:
+    """``[system] fmus``: unit -> FMU file of a unit not built by ringfmu (from the scenario's
+    folder)."""
+    check_keys(table, units, f"{path}: [system] fmus (units of [system] units)")
+    return {u: (path.parent / text(f, f"{path}: [system] fmus {u}")).resolve() for u, f in table.items()}
+
+
+def _connections(path, pairs, known) -> tuple:
+    """``[system] connections = [["Unit.output", "Unit.input"], ...]``: couplings beyond the
+    ring pack's, each checked against the units' modelDescription.xml."""
+    where = f"{path}: [system] connections"
+    if not isinstance(pairs, list):
+        raise ScenarioError(f"{where} = {pairs!r} must be a list of [\"Unit.output\", \"Unit.input\"]")
+    out = []
+    for pair in pairs:
+        if not (isinstance(pair, list) and len(pair) == 2 and all(isinstance(p, str) and "." in p
+                                                                  for p in pair)):
+            raise ScenarioError(f"{where}: {pair!r} is not [\"Unit.output\", \"Unit.input\"]")
+        (src, out_name), (dst, in_name) = (p.split(".", 1) for p in pair)
+        for unit, port, causality in ((src, out_name, "output"), (dst, in_name, "input")):
+            if unit not in known:
+                raise ScenarioError(f"{where}: {pair!r} names {unit}, not a unit of [system] units")
+            var = known[unit][0].get(port)
+            if var is None or var.causality != causality:
+                valid = sorted(n for n, v in known[unit][0].items() if v.causality == causality)
+                raise ScenarioError(f"{where}: {unit}.{port} is no {causality} of {unit}; valid: "
+                                    f"{', '.join(valid)}")
+        out.append((src, out_name, dst, in_name))
+    return tuple(out)
 
 
 def _run(path, run, units) -> dict:
@@ -127,11 +158,13 @@ def load(path, fmu_dir="fmus") -> Scenario:
     check_keys(data, TOP_KEYS, f"{path}: top level")
     desc = _description(path, data)
     system = data.get("system", {})
-    check_keys(system, ["units"], f"{path}: [system]")
+    check_keys(system, ["units", "fmus", "connections"], f"{path}: [system]")
     listed = system.get("units", list(wiring.DEFAULT_SYSTEM))
     if not isinstance(listed, list) or not listed or len(set(listed)) != len(listed):
         raise ScenarioError(f"{path}: [system] units = {listed!r} must list units, each once")
-    known = interfaces(listed, fmu_dir)
+    files = _foreign_fmus(path, system.get("fmus", {}), listed)
+    known = interfaces(listed, fmu_dir, files)
+    connections = wiring.CONNECTIONS + _connections(path, system.get("connections", []), known)
     derived = derive.unit_parameters(desc, listed)
     for unit, values in derived.items():
         missing = sorted(set(values) - set(known[unit][0]))
@@ -145,8 +178,8 @@ def load(path, fmu_dir="fmus") -> Scenario:
     engine = desc["engine"]
     name = data.get("name", path.stem)
     return Scenario(name=text(name, f"{path}: name"), path=path, speed=engine["speed"],
-                    units=coupling_order(listed, wiring.CONNECTIONS), start_values=starts,
-                    connections=wiring.CONNECTIONS, report=wiring.REPORT,
+                    units=coupling_order(listed, connections), start_values=starts,
+                    connections=connections, report=wiring.REPORT, fmu_files=files,
                     displacement=math.pi / 4 * engine["bore"] ** 2 * engine["stroke"],
                     **_run(path, data.get("run", {}), listed))
 
