@@ -78,9 +78,10 @@ def _land_flows():
     geom = k.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
     a_p = k.piston_motion(geom, np.radians(theta), 2000 * np.pi / 30)[2]
     supply = np.full(721, 7.2e-3 / 3600)
-    cols = (cyl["time"], gap1, gap2, p_crown, p_land, a_p, supply)
+    cols = (cyl["time"], gap1, gap2, p_crown, p_land, a_p, supply, supply)  # all from the streak
     return np.array(list(zip(*cols)), dtype=[(n, float) for n in (
-        "time", "mdot_gap1", "mdot_gap2", "p_crown", "p_land2", "a_p", "mdot_supply")])
+        "time", "mdot_gap1", "mdot_gap2", "p_crown", "p_land2", "a_p", "mdot_supply",
+        "mdot_supply_streak")])
 
 
 def _cylinder_gas():

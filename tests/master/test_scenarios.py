@@ -9,11 +9,6 @@ from ringfmu.master import cosim
 from ringfmu.system import scenario
 
 SCENARIOS = sorted((Path(__file__).resolve().parents[2] / "scenarios").glob("*.toml"))
-# The seed 004 gasoline engine's second land floods in its first cycle: the top ring puts
-# the oil control ring's streak (h_streak over its gap) onto one cell of the land, deeper
-# than the land clearance (issue 20: the ring gap as an opening, the streak's supply).
-FLOODS = pytest.mark.xfail(strict=True, reason="second land floods (film > 0.9 x clearance)")
-RUNS = [pytest.param(p, marks=FLOODS) if p.stem.startswith("seed004") else p for p in SCENARIOS]
 
 
 @pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
@@ -49,7 +44,7 @@ def _whole(sc, step_deg):
     return replace(sc, step_deg=step_deg, slow_step_deg=step_deg * round(slow / step_deg))
 
 
-@pytest.mark.parametrize("path", RUNS, ids=[p.stem for p in SCENARIOS])
+@pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
 def test_scenario_runs_a_whole_cycle_with_every_unit(fmu_dir, path):
     """One engine cycle at 2 deg with every unit the scenario declares; the land's oil
     account closes (held + released + LOC = supplied, to round-off)."""
@@ -62,7 +57,7 @@ def test_scenario_runs_a_whole_cycle_with_every_unit(fmu_dir, path):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("path", RUNS, ids=[p.stem for p in SCENARIOS])
+@pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
 def test_scenario_runs_its_own_cycles_at_its_own_step(fmu_dir, path):
     sc = scenario.load(path, fmu_dir)
     res = cosim.run(sc, fmu_dir=fmu_dir, progress=False)

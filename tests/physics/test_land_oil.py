@@ -100,3 +100,21 @@ def test_flooded_land_is_refused_naming_the_depth():
     state = land_oil.initial_state(LAND, 0.29e-3)
     with pytest.raises(ValueError, match="gas channel depth"):
         land_oil.step(LAND, state, _uniform_drive(qx=1e-3), 1e-4)
+
+
+def test_base_track_supply_spreads_evenly_and_the_streak_enters_at_its_column():
+    """No gas, no inertia: after t the top row holds the even supply's volume spread over
+    all its cells plus the streak's in its own column; the balance holds to round-off."""
+    gas = land_oil.GasField(qx=np.zeros((LAND.ny, LAND.nx)), qy=np.zeros((LAND.ny + 1, LAND.nx)))
+    even, streak, dt, n = 2e-9, 5e-11, 1e-4, 50  # [m^3/s], [m^3/s], [s]
+    drive = land_oil.Drive(gas, MU_G / MU_O, NU_O, 0.0, streak, 7, 0, 60, 0.0, supply_even=even)
+    state = land_oil.initial_state(LAND, 0.0)
+    for _ in range(n):
+        state = land_oil.step(LAND, state, drive, dt)
+    area = LAND.dx * LAND.dy
+    expected = np.full(LAND.nx, even * n * dt / (area * LAND.nx))
+    expected[7] += streak * n * dt / area
+    np.testing.assert_allclose(state.h[0], expected, rtol=1e-12)
+    assert np.all(state.h[1:] == 0.0)
+    assert state.supplied == pytest.approx((even + streak) * n * dt, rel=1e-12)
+    assert land_oil.balance(LAND, state) == pytest.approx(0.0, abs=1e-22)

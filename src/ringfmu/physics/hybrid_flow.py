@@ -148,9 +148,13 @@ class LandFlows:
 
 
 def drive_for(land: Land, weights, predictor, flows: LandFlows, oil, T_oil, a_p, supply_mass,
-              x_supply, x_in, x_out, gap_width, groove_open, memo: FieldMemo | None = None):
+              x_supply, x_in, x_out, gap_width, groove_open, memo: FieldMemo | None = None,
+              streak_mass=None):
     """The :class:`~.land_oil.Drive` of one step and whether the predictor was used
     (the gas field from ``memo`` when given, a :class:`FieldMemo` of the same land).
+
+    supply_mass [kg/s] reaches the land; streak_mass [kg/s] of it at x_supply (behind the
+    oil control ring gap), the rest evenly around the land (None: all of it at x_supply).
 
     Gas volume flows at the land's density (isothermal ideal gas), mu_gas by
     Sutherland, oil viscosity and density by :mod:`~.oil` at T_oil [K].  The film is
@@ -165,7 +169,9 @@ def drive_for(land: Land, weights, predictor, flows: LandFlows, oil, T_oil, a_p,
                            flows.p_in, flows.p_land)
     mu_oil = float(oil_props.viscosity(oil, T_oil))
     rho_oil = float(oil_props.density(oil, T_oil))
+    point = supply_mass if streak_mass is None else streak_mass
     drive = Drive(gas=field, mu_ratio=float(gas_viscosity(flows.T_gas)) / mu_oil,
-                  nu_oil=mu_oil / rho_oil, a_p=a_p, supply=supply_mass / oil.rho0,
-                  i_supply=land.cell(x_supply), i_in=i_in, i_out=i_out, groove_open=groove_open)
+                  nu_oil=mu_oil / rho_oil, a_p=a_p, supply=point / oil.rho0,
+                  i_supply=land.cell(x_supply), i_in=i_in, i_out=i_out, groove_open=groove_open,
+                  supply_even=(supply_mass - point) / oil.rho0)
     return drive, used

@@ -29,8 +29,9 @@ def shear_factor(h, H, mu_ratio):
 
 @njit(cache=True, nogil=True)
 def advance(h, qx, qy, H_c, H_f, mu_ratio, nu_oil, a_p, supply, i_supply, i_in, i_out,
-            groove_open, dx, dy, dt, n_sub, beta_max):
-    """``n_sub`` sub-steps of dt on the film h (ny, nx), in place.
+            groove_open, dx, dy, dt, n_sub, beta_max, supply_even=0.0):
+    """``n_sub`` sub-steps of dt on the film h (ny, nx), in place; ``supply`` [m^3/s] enters
+    the top row at column i_supply, ``supply_even`` spread evenly over the top row.
 
     Returns (status, row, column, supplied, loc, gap, groove): status FLOODED with the
     first cell (row-major) whose film reaches beta_max of the channel depth after a
@@ -44,8 +45,12 @@ def advance(h, qx, qy, H_c, H_f, mu_ratio, nu_oil, a_p, supply, i_supply, i_in, 
     inertia = -a_p / (3.0 * nu_oil)  # q = inertia * h^3, + downward
     dt_area = dt / area
     acc_s = acc_loc = acc_gap = acc_groove = 0.0
+    even = supply_even * dt / (area * nx)
     for _ in range(n_sub):
         h[0, i_supply] += supply * dt / area
+        if even > 0.0:
+            for i in range(nx):
+                h[0, i] += even
         for j in range(ny):
             # x faces: face i between cells i-1 and i (periodic); the donor is upstream
             inv = 1.0 / H_c[j]
@@ -115,7 +120,7 @@ def advance(h, qx, qy, H_c, H_f, mu_ratio, nu_oil, a_p, supply, i_supply, i_in, 
                         flooded = j * nx + i
                         break
         gap = Fy[ny, i_out] * dt
-        acc_s += supply * dt
+        acc_s += (supply + supply_even) * dt
         acc_loc += -top * dt
         acc_gap += gap
         acc_groove += bottom * dt - gap

@@ -179,9 +179,11 @@ class Drive:
     """What moves the oil during one step.
 
     gas: face gas flows; mu_ratio: mu_gas / mu_oil [-]; nu_oil [m^2/s]; a_p [m/s^2];
-    supply: oil volume flow onto the land [m^3/s] at column i_supply of the top row;
-    i_in, i_out: gap columns; groove_open: open share of the lower ring's upper flank
-    clearance [-].
+    supply: oil volume flow onto the land [m^3/s] at column i_supply of the top row (the
+    streak behind the oil control ring gap); supply_even: oil volume flow onto the land
+    spread evenly around it (what the top ring scrapes down off the base track, which is
+    the same all around the bore, seed 000 §3.2); i_in, i_out: gap columns; groove_open:
+    open share of the lower ring's upper flank clearance [-].
     """
 
     gas: GasField
@@ -193,13 +195,14 @@ class Drive:
     i_in: int
     i_out: int
     groove_open: float
+    supply_even: float = 0.0
 
 
 def step(land: Land, state: FilmState, drive: Drive, dt: float) -> FilmState:
     """Advance the film by dt with explicit donor-cell sub-steps (CFL 0.45).
 
     Each sub-step (compiled: :func:`.land_kernel.advance`): the supply enters the top
-    row at its column; every face flux takes the film of its upstream cell, gas shear
+    row at its column, the even supply over the whole top row; every face flux takes the film of its upstream cell, gas shear
     ``shear_factor(h, H) q_gas`` on the x faces (H at the row centre) and the y faces (H at
     the face), inertia ``-a_p h^3 / (3 nu)`` on the y faces; at the upper flank only the
     upper gap's reverse gas flow takes oil out; at the lower flank the gas into the groove
@@ -215,7 +218,8 @@ def step(land: Land, state: FilmState, drive: Drive, dt: float) -> FilmState:
         h, np.ascontiguousarray(drive.gas.qx, dtype=float),
         np.ascontiguousarray(drive.gas.qy, dtype=float), H_c, H_f, drive.mu_ratio, drive.nu_oil,
         float(drive.a_p), drive.supply, drive.i_supply, drive.i_in, drive.i_out,
-        float(drive.groove_open), land.dx, land.dy, dt / n_sub, n_sub, BETA_MAX)
+        float(drive.groove_open), land.dx, land.dy, dt / n_sub, n_sub, BETA_MAX,
+        float(drive.supply_even))
     if status == land_kernel.FLOODED:
         _check_not_flooded(h, H_c)
     if not np.all(np.isfinite(h)):

@@ -32,6 +32,7 @@ CONNECTIONS = (
     ("CrankKinematics", "a_p", "OilTransport", "a_p"),
     ("RingDynamics", "lift2", "OilTransport", "lift2"),
     ("RingLinerLubrication", "mdot_to_land2", "OilTransport", "mdot_supply"),
+    ("RingLinerLubrication", "mdot_to_land2_streak", "OilTransport", "mdot_supply_streak"),
     # evaporation from the exposed liner: the cylinder gas, the film the rings leave
     ("EngineCycle", "p_cyl", "LinerVaporization", "p_cyl"),
     ("EngineCycle", "T_gas", "LinerVaporization", "T_gas"),

@@ -72,7 +72,10 @@ def _interface():
         input_("a_p", 0.0, "m/s2", "Piston acceleration, + toward the crankcase", min=-1e6, max=1e6),
         input_("mdot_supply", 0.0, "kg/s", "Oil onto the land (top ring down-scraping)",
                display_unit="g/h", min=0.0, max=1.0),
-        input_("phi_supply", 240.0, "deg", "Circumferential position of the supply (oil ring gap)",
+        input_("mdot_supply_streak", 0.0, "kg/s", "Part of mdot_supply from the streak behind the "
+               "oil ring gap: it enters at phi_supply, the rest evenly around the land",
+               display_unit="g/h", min=0.0, max=1.0),
+        input_("phi_supply", 240.0, "deg", "Circumferential position of the streak's supply (oil ring gap)",
                min=-360.0, max=720.0),
         input_("phi_gap1", 0.0, "deg", "Circumferential position of the top ring gap",
                min=-360.0, max=720.0),
@@ -156,13 +159,18 @@ class OilTransport(RingSlave):
         x = lambda phi: phi / 360.0 * self.land.circumference
         flows = hybrid_flow.LandFlows(self.mdot_gap1, self.mdot_gap2, self.mdot_lower1,
                                       self.mdot_upper2, self.p_crown, self.p_land2, self.T_gas_land2)
+        if self.mdot_supply_streak > self.mdot_supply * (1.0 + 1e-9) + 1e-30:
+            raise FmiError(f"mdot_supply_streak = {self.mdot_supply_streak:g} kg/s exceeds "
+                           f"mdot_supply = {self.mdot_supply:g} kg/s, of which it is a part; valid "
+                           f"range [0, mdot_supply]")
         if self.lift2 > self.clearance2 * (1.0 + 1e-9):
             raise FmiError(f"lift2 = {self.lift2:g} m exceeds clearance2 = {self.clearance2:g} m; "
                            f"valid range [0, {self.clearance2:g}] m")
         drive, used = hybrid_flow.drive_for(
             self.land, self.weights, self.predictor, flows, self.oil, self.T_oil, self.a_p,
             self.mdot_supply, x(self.phi_supply), x(self.phi_gap1), x(self.phi_gap2),
-            self.gap_width1, 1.0 - self.lift2 / self.clearance2, self.fields)
+            self.gap_width1, 1.0 - self.lift2 / self.clearance2, self.fields,
+            min(self.mdot_supply_streak, self.mdot_supply))
         try:
             self.film = land_oil.step(self.land, self.film, drive, h)
         except ValueError as err:

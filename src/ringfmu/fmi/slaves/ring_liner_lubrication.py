@@ -116,6 +116,9 @@ def _io():
                display_unit="g/h"),
         output("mdot_to_land2", "kg/s", "Oil released onto the second land (step mean; the "
                "second land's supply)", display_unit="g/h"),
+        output("mdot_to_land2_streak", "kg/s", "Part of mdot_to_land2 from the streak behind the "
+               "oil control ring gap (the rest comes off the base track, all around the bore)",
+               display_unit="g/h"),
         output("m_loc_scraped", "kg", "Oil released above the top ring since t = 0", display_unit="g"),
         output("m_to_land2", "kg", "Oil released onto the second land since t = 0", display_unit="g"),
         output("m_to_land3", "kg", "Oil released onto the third land since t = 0", display_unit="g"),
@@ -183,7 +186,7 @@ class RingLinerLubrication(RingSlave):
         self._x = self.x_p
         self._results = None
         self._rates = np.zeros(4)
-        self._to_land2 = 0.0
+        self._to_land2 = self._to_land2_streak = 0.0
 
     def step(self, t, h):
         trio = lambda n: np.array([getattr(self, f"{n}{i}") for i in (1, 2, 3)])
@@ -198,8 +201,9 @@ class RingLinerLubrication(RingSlave):
         except ValueError as err:
             raise FmiError(f"ring-liner contact failed at x_p = {self.x_p:g} m: {err}") from err
         widths = self._widths
-        to_land2 = float((film.released["land2"] - self.film.released["land2"]) @ widths)
-        self._to_land2 = self.oil.rho0 * to_land2 / h
+        to_land2 = (film.released["land2"] - self.film.released["land2"]) * widths
+        self._to_land2 = self.oil.rho0 * float(to_land2.sum()) / h
+        self._to_land2_streak = self.oil.rho0 * float(to_land2[1]) / h  # track 1: the streak
         self.film, self._results, self._x = film, results, self.x_p
         moving_up = self.film.direction[0] < 0
         acc = np.array([[results[t][i].accumulation for t in range(2)] for i in (0, 1)]) @ widths
@@ -220,7 +224,7 @@ class RingLinerLubrication(RingSlave):
             setattr(self, f"h_min_streak{i}", float(c.h0) if c else 0.0)
         (self.mdot_up_scrape1, self.mdot_down_scrape1, self.mdot_up_scrape2,
          self.mdot_down_scrape2) = (float(r) for r in self._rates)
-        self.mdot_to_land2 = self._to_land2
+        self.mdot_to_land2, self.mdot_to_land2_streak = self._to_land2, self._to_land2_streak
         rel = {k: float(v @ widths) * rho for k, v in self.film.released.items()}
         self.m_loc_scraped, self.m_to_land2, self.m_to_land3 = rel["loc"], rel["land2"], rel["land3"]
         self.m_to_crankcase, self.m_supplied = rel["crankcase"], rel["supplied"]
