@@ -50,3 +50,14 @@ def test_degree_unit_is_defined_in_radians(fmu_dir):
     md = _md(fmu_dir, "CrankKinematics")
     deg = next(u for u in md.unitDefinitions if u.name == "deg")
     assert deg.baseUnit.rad == 1 and deg.baseUnit.factor == pytest.approx(3.141592653589793 / 180)
+
+
+@pytest.mark.parametrize("name", sorted(UNITS))
+def test_no_real_names_its_unit_in_the_description_instead_of_declaring_it(fmu_dir, name):
+    """A unit written into the text ("[1/K]") is invisible to hosts: a Real with a unit in
+    brackets must declare it (String variables may describe a file's columns)."""
+    import re
+
+    for v in _md(fmu_dir, name).modelVariables:
+        if v.type == "Real" and not v.unit:
+            assert not re.search(r"\[[^\]]+\]", v.description or ""), (v.name, v.description)

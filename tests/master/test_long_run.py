@@ -105,10 +105,11 @@ def test_halving_the_step_changes_blowby_per_cycle_by_under_one_percent(fmu_dir)
 def test_cycle_table_gives_loc_per_indicated_kwh():
     """17.68 bar IMEP in 0.75 L at 2000 rpm is 22.1 kW per cylinder; 1 g/h is 0.045 g/kWh."""
     from ringfmu.master import results
+    from ringfmu.system.wiring import REPORT
 
     rows = [{"EngineCycle.imep@end": 17.68e5, "LinerVaporization.mdot_vap": 1e-3 / 3600,
              "OilTransport.mdot_loc_gap1": 0.0, "OilTransport.m_oil_land2@end": 2e-6}]
-    table = results.cycle_table({"cycles": rows}, 0.75e-3, 2000 * np.pi / 30)
+    table = results.cycle_table({"cycles": rows}, 0.75e-3, 2000 * np.pi / 30, REPORT)
     power_kw = 17.68e5 * 0.75e-3 * (2000 / 60 / 2) / 1e3
     assert table["LOC_vaporization [g/kWh]"][0] == pytest.approx(1.0 / power_kw, rel=1e-12)
     assert table["LOC_total [g/h]"][0] == pytest.approx(1.0)
@@ -117,19 +118,19 @@ def test_cycle_table_gives_loc_per_indicated_kwh():
 
 def test_fixed_point_iteration_converges_the_gas_ring_loop(fmu_dir):
     """Ring lifts and twists fed back to the gas network agree to 1e-8 of their range in
-    most steps of a cycle (the explicit coupling lets them lag one step); steps where a
-    ring changes its seat (a discontinuous map) may not converge and are counted."""
+    almost every step of a cycle at the default 0.5 deg (steps where a ring changes its
+    seat, a discontinuous map, may not converge and are counted), and the consistent
+    coupling gives the blow-by of the explicit one at the same step to its one-step-lag
+    error (a few per cent; halving the explicit step moves it by 0.5 %)."""
     units = ["CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics"]
     sc = scenario.load(DEFAULT, fmu_dir)
-    sc = sc.subsystem(units, step_deg=2.0, iterations=12, iteration_tol=1e-8)
+    sc = sc.subsystem(units, step_deg=0.5, iterations=12, iteration_tol=1e-8)
     res = cosim.run(sc, fmu_dir=fmu_dir, cycles=1, progress=False)
-    assert res["unconverged_steps"] < 0.25 * 360  # of 360 steps (2 deg)
+    assert res["unconverged_steps"] < 0.01 * 1440  # of 1440 steps
     assert res["iterations_used"] > 2  # the loop did need iterating
-    # at 2 deg the iterated loop lands near the explicit coupling's small-step limit
-    fine = cosim.run(replace(sc, iterations=1, step_deg=0.25, slow_step_deg=0.25), fmu_dir=fmu_dir,
-                     cycles=1, progress=False)
+    explicit = cosim.run(replace(sc, iterations=1), fmu_dir=fmu_dir, cycles=1, progress=False)
     assert res["cycles"][-1]["GasNetwork.blowby"] == pytest.approx(
-        fine["cycles"][-1]["GasNetwork.blowby"], rel=0.02)
+        explicit["cycles"][-1]["GasNetwork.blowby"], rel=0.05)
 
 
 def test_a_subsystem_driven_by_a_recorded_cycle_equals_the_full_run(fmu_dir):

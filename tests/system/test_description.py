@@ -149,3 +149,8 @@ def test_the_wiring_names_only_ports_the_units_declare(fmu_dir):
              {c[0] for c in wiring.CONNECTIONS} | {c[2] for c in wiring.CONNECTIONS}}
     for src, out, dst, inp in wiring.CONNECTIONS:
         assert ports[src][out].causality == "output" and ports[dst][inp].causality == "input"
+
+
+def test_build_takes_dest_after_the_subcommand(tmp_path, capsys):
+    assert main(["build", "--dest", str(tmp_path / "fmus")]) == 0
+    assert (tmp_path / "fmus" / "RingPack.ssp").is_file() and (tmp_path / "fmus" / "GasNetwork.fmu").is_file()

@@ -1,0 +1,184 @@
+"""Stepping strategies around the algorithm (the long-run settings of a scenario's
+``[run]``):
+
+* :class:`MultiRate`: *slow units* step every ``slow_step`` (a multiple of the step),
+  with the mean of each coupled input over their step (mean mass flows carry the right
+  amounts);
+* :class:`PeriodicReplay`: when one cycle of what the fast units hand to the slow units
+  repeats the previous one within ``periodic_tol`` (root-mean-square difference relative
+  to each signal's largest magnitude), the fast units stop and that cycle is replayed to
+  the slow units; every ``check_every`` cycles the fast units run one more cycle and
+  replay goes on only if it still repeats (when the slow units feed any fast unit; if
+  not, the stopped fast units take no input that could change and a check would only
+  step on from where they stopped).  The switches are reported (``events``).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+class MultiRate:
+    def __init__(self, execution, slow_units, h: float, slow_every: int, steps_per_cycle: int,
+                 slow_step_deg: float, step_deg: float):
+        if steps_per_cycle % slow_every:
+            raise ValueError(f"slow_step = {slow_step_deg:g} deg must divide the cycle into "
+                             f"whole steps of {step_deg:g} deg")
+        self.ex, self.h, self.every = execution, h, slow_every
+        self.slow = [u for u in execution.units if u.name in slow_units]
+        self.fast = [u for u in execution.units if u.name not in slow_units]
+        self.slow_names = {u.name for u in self.slow}
+        # the signals the fast units hand to the slow ones (replayed)
+        # (from fast units or from the driver: every coupled input not from a slow unit)
+        self.handover = sorted({key for u in self.slow for key, _ in execution.inputs[u.name]
+                                if key[0] not in self.slow_names})
+
+    def after_fast_step(self, st):
+        """Sum what the slow units are handed; on their step, step them on its means."""
+        for key in self.handover:
+            st.slow_sum[key] = st.slow_sum.get(key, 0.0) + st.latest[key]
+        st.slow_n += 1
+        if st.slow_n == self.every:
+            if self.slow:
+                means = {key: v / st.slow_n for key, v in st.slow_sum.items()}
+                for u in self.slow:
+                    previous = st.arrays[u.name]
+                    self.ex.push(u, means, st.latest)
+                    self.ex.step(u, self.h * self.every)
+                    self.add_slow(st, u, previous)
+            st.slow_sum, st.slow_n = {}, 0
+
+    def add_slow(self, st, unit, previous):
+        """A slow unit's outputs into the cycle sums for the fast steps of its last step:
+        the ones before it held ``previous``, the last one the new outputs."""
+        new = st.arrays[unit.name]
+        part = new.copy() if self.every == 1 else previous * (self.every - 1) + new
+        total = st.cycle_sum.get(unit.name)
+        st.cycle_sum[unit.name] = part if total is None else total + part
+
+
+@dataclass
+class _ReplayPlan:
+    inputs: list  # per slow step: slow unit -> its handover inputs (means)
+    pushed: list  # per slow unit: (value references, keys taken from the latest values)
+    fast_sums: dict  # fast unit -> sum of its outputs over the reference cycle
+    end: dict  # fast unit -> its outputs at the cycle's end
+
+
+class PeriodicReplay:
+    def __init__(self, master, replay: bool, periodic_tol: float, check_every: int):
+        self.m, self.tol, self.check_every = master, periodic_tol, check_every
+        rates = master.rates
+        # replay needs fast units to stop (a subsystem of slow units driven by a
+        # recording has none: nothing to replay)
+        self.on = bool(replay and rates.slow and rates.fast)
+        # replay is checked only if the slow units feed the fast ones; else the stopped
+        # fast units are a closed system and would just go on from where they stopped
+        self.fed_back = any(s.name in rates.slow_names and d.name not in rates.slow_names
+                            for s, _, d, _ in master.ex.links)
+        self._plan_of = (None, None)  # (reference cycle, its _ReplayPlan)
+
+    def fast_step(self, st, k):
+        """The fast units' step ``k`` of the cycle: replayed, or swept (and kept)."""
+        m = self.m
+        if st.replaying:
+            m.ex.apply(st.reference[k])
+        else:
+            m.algorithm.sweep(st)
+            if self.on:
+                st.this_cycle.append({u.name: st.arrays[u.name] for u in m.rates.fast})
+
+    def can_replay_cycle(self) -> bool:
+        """A whole cycle can be replayed at once: replaying, at a cycle's start, nothing
+        recorded or driven step by step."""
+        m, st = self.m, self.m.state
+        return (st.replaying and st.step % m.steps_per_cycle == 0 and not m.recorder.names
+                and m.driver is None)
+
+    def replay_cycle(self):
+        """One replayed cycle with the slow units stepped on the reference cycle's means
+        (taken once per reference: the fast units repeat it).  Gives what as many
+        :meth:`Master.advance` calls give, to the bit, without a master step per fast step."""
+        m = self.m
+        st, plan, rates = m.state, self._plan(), m.rates
+        S = rates.every
+        st.cycle_sum = dict(plan.fast_sums)
+        for values in plan.inputs:
+            for u, (vrs, keys) in zip(rates.slow, plan.pushed):
+                fed = values[u.name] + [st.latest[key] for key in keys]
+                if fed:
+                    u.fmu.setReal(vrs, fed)
+                previous = st.arrays[u.name]
+                m.ex.step(u, m.h * S)
+                rates.add_slow(st, u, previous)
+        m.ex.apply(plan.end)
+        st.cycle_steps = m.steps_per_cycle
+        st.step += m.steps_per_cycle
+        m.end_of_cycle()
+
+    def _plan(self):
+        """What a replayed cycle feeds the slow units, per slow step (the means of the
+        handover signals, summed in the order of :meth:`Master.advance`), and the fast
+        units' cycle sums and last outputs."""
+        m = self.m
+        st, rates, ex = m.state, m.rates, m.ex
+        if self._plan_of[0] is not st.reference:
+            S = rates.every
+            handover = set(rates.handover)
+            inputs = []
+            for j in range(0, m.steps_per_cycle, S):
+                totals = {}
+                for snap in st.reference[j:j + S]:
+                    for key in rates.handover:
+                        totals[key] = totals.get(key, 0.0) + float(snap[key[0]][ex.index[key]])
+                inputs.append({u.name: [totals[key] / S for key, _ in ex.inputs[u.name]
+                                        if key in handover] for u in rates.slow})
+            pushed = [([vr for key, vr in ex.inputs[u.name] if key in handover]
+                       + [vr for key, vr in ex.inputs[u.name] if key not in handover],
+                       [key for key, _ in ex.inputs[u.name] if key not in handover])
+                      for u in rates.slow]
+            fast_sums = {}
+            for snap in st.reference:
+                for name, values in snap.items():
+                    total = fast_sums.get(name)
+                    fast_sums[name] = values.copy() if total is None else total + values
+            self._plan_of = (st.reference, _ReplayPlan(inputs, pushed, fast_sums, st.reference[-1]))
+        return self._plan_of[1]
+
+    def end_of_cycle(self, st):
+        """Switch between stepping and replaying at a cycle's end."""
+        if not self.on:
+            st.this_cycle = []
+            return
+        if st.replaying:
+            st.since_check += 1
+            if self.fed_back and st.since_check >= self.check_every:  # step the fast units a cycle
+                st.replaying, st.since_check = False, 0
+                st.previous, st.this_cycle = st.reference, []
+                st.events.append((st.cycle, "check: fast units stepped for one cycle"))
+            return
+        if st.previous is not None:
+            diff = cycle_difference(st.previous, st.this_cycle, self.m.rates.handover, self.m.ex.index)
+            if diff <= self.tol:
+                st.replaying, st.reference, st.since_check = True, st.this_cycle, 0
+                st.events.append((st.cycle, f"replay: fast units periodic (difference {diff:.2e} "
+                                            f"<= {self.tol:g})" + (
+                                                "" if self.fed_back else
+                                                "; no checks: the slow units feed no fast unit")))
+            elif st.events and st.events[-1][1].startswith("check"):
+                st.events.append((st.cycle, f"stepping: fast units changed by {diff:.2e}"))
+        st.previous, st.this_cycle = st.this_cycle, []
+
+
+def cycle_difference(a, b, keys, index):
+    """Largest root-mean-square difference between two cycles of handover signals, relative
+    to each signal's largest magnitude (an event one step earlier, e.g. a ring lifting,
+    counts by its duration, not by its jump)."""
+    worst = 0.0
+    for key in keys:
+        x = np.array([s[key[0]][index[key]] for s in a])
+        y = np.array([s[key[0]][index[key]] for s in b])
+        scale = max(np.abs(x).max(), np.abs(y).max(), 1e-300)
+        worst = max(worst, float(np.sqrt(np.mean((x - y) ** 2)) / scale))
+    return worst
