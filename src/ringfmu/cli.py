@@ -49,7 +49,7 @@ def _validate(args):
 def _simulate(args):
     from .fmi.build import ensure_built
     from .master import cosim, results, scenario as run_scenario, ssp
-    from .system import scenario
+    from .system import report as pack_report, scenario
 
     ensure_built(args.dest)
     sc = scenario.load(args.scenario, args.dest)
@@ -65,12 +65,12 @@ def _simulate(args):
     csv_path = results.write_csv(result, out / "timeseries.csv")
     table = results.cycle_table(result, sc.displacement, sc.speed, sc.report)
     results.write_table(table, out / "cycles.csv")
-    results.plot_loc(table, out / "loc.png", title=sc.name)
+    pack_report.plot_loc(table, out / "loc.png", title=sc.name)
     for cycle, text in result["events"]:
         print(f"  cycle {cycle}: {text}")
-    png = results.plot_cycle(result, out / "cycle.png", title=sc.name)
+    png = pack_report.plot_cycle(result, out / "cycle.png", title=sc.name)
     print(f"{sc.name}, last of {args.cycles or sc.cycles} cycles:")
-    for line in results.summary(result):
+    for line in pack_report.summary(result):
         print("  " + line)
     print(f"wrote {csv_path}, {out / 'cycles.csv'}, {png} and {out / 'loc.png'}")
     return 0

@@ -73,13 +73,13 @@ def test_flank_oil_is_thinner_than_at_40_degC():
 
 
 @pytest.mark.parametrize("old, new, message", [
-    ('[groove1]\nwidth = "2.7 mm"', '[groove1]\nwidth = "2.4 mm"',
+    ('[groove1]\nwidth = "2.61 mm"', '[groove1]\nwidth = "2.4 mm"',
      r"\[ring1\] height = 2.5 mm does not fit \[groove1\] width = 2.4 mm"),
-    ('[groove2]\nwidth = "2.3 mm"\ndepth = "4.0 mm"', '[groove2]\nwidth = "2.3 mm"\ndepth = "2.9 mm"',
+    ('[groove2]\nwidth = "2.07 mm"\ndepth = "4.0 mm"', '[groove2]\nwidth = "2.07 mm"\ndepth = "2.9 mm"',
      r"\[ring2\] width = 3.4 mm bottoms in its groove: \[groove2\] depth = 2.9 mm"),
     ('[drain]', '[piston]\ncompression_height = "30 mm"\n\n[drain]',
-     r"ring belt .* = 31.3 mm does not fit \[piston\] compression_height = 30 mm"),
-    ('end_gap = "0.45 mm"', 'end_gap = "0.05 mm"', r"\[ring1\] end_gap = 0.05 mm closes hot"),
+     r"ring belt .* = 30.73 mm does not fit \[piston\] compression_height = 30 mm"),
+    ('end_gap = "0.40 mm"', 'end_gap = "0.05 mm"', r"\[ring1\] end_gap = 0.05 mm closes hot"),
     ('tangential_force = "15 N"', 'tangential_force = "15 N"\nfree_gap = "10 mm"',
      r"\[ring1\] needs exactly one of tangential_force and free_gap"),
     ('nu100 = "14.0 mm2/s"', 'nu100 = "95 mm2/s"', r"nu100 = 9.5e-05 m2/s must be below nu40"),

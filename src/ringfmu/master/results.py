@@ -1,12 +1,10 @@
-"""Results of a run: a CSV with units in the header, and plots against crank angle."""
+"""Results of a run: a CSV with units in the header, the per-cycle table, the last cycle."""
 from __future__ import annotations
 
 import csv
 from pathlib import Path
 
 import numpy as np
-
-from ..units import UNITS
 
 
 def write_csv(result, path) -> Path:
@@ -76,136 +74,9 @@ def write_table(table, path) -> Path:
     return path
 
 
-def _display(values, unit, display):
-    factor, offset = UNITS[unit].display[display]
-    return values * factor + offset
-
-
 def last_cycle(theta):
     """Slice of the last 720 deg of a run and its crank angle unwrapped from 0 [deg]."""
     theta = np.unwrap(theta, period=720.0)
     n = int(round(720.0 / np.median(np.diff(theta))))
     last = slice(max(len(theta) - n - 1, 0), len(theta))
     return last, theta[last] - 720.0 * np.round(theta[last][0] / 720.0)
-
-
-def summary(result) -> list[str]:
-    """Lines describing the last cycle: peak pressures and their angles, blow-by."""
-    cols = result["columns"]
-    last, th = last_cycle(cols["CrankKinematics.theta"])
-    lines = []
-    for key, label in (("EngineCycle.p_cyl", "cylinder"), ("GasNetwork.p_crown", "crown land"),
-                       ("GasNetwork.p_land2", "second land"), ("GasNetwork.p_land3", "third land")):
-        if key in cols:
-            i = int(np.argmax(cols[key][last]))
-            lines.append(f"peak {label} pressure {cols[key][last][i] / 1e5:8.2f} bar at "
-                         f"{th[i] % 720.0:6.1f} deg")
-    if "GasNetwork.blowby_std" in cols:
-        gap1 = cols["GasNetwork.mdot_gap1"][last]
-        lines.append(f"blow-by {np.mean(cols['GasNetwork.blowby_std'][last]) * 6e4:.2f} L/min "
-                     f"(standard conditions), {np.mean(cols['GasNetwork.blowby'][last]) * 3.6e6:.1f} g/h; "
-                     f"reverse flow in the top ring gap over {np.mean(gap1 < 0) * 720:.0f} deg")
-    if "EngineCycle.imep" in cols:
-        lines.append(f"IMEP {cols['EngineCycle.imep'][-1] / 1e5:.2f} bar")
-    if "OilTransport.m_oil_land2" in cols:
-        rate = lambda key: np.mean(cols[f"OilTransport.{key}"][last]) * 3.6e6
-        lines.append(f"second land: {cols['OilTransport.m_oil_land2'][-1] * 1e6:.4g} mg of oil, "
-                     f"supplied {rate('mdot_supplied'):.4g} g/h, released {rate('mdot_release'):.4g} g/h, "
-                     f"LOC through the top ring gap {rate('mdot_loc_gap1'):.4g} g/h")
-    if "LinerVaporization.mdot_vap" in cols:
-        vap = lambda key: np.mean(cols[f"LinerVaporization.{key}"][last]) * 3.6e6
-        lines.append(f"liner vaporization {vap('mdot_vap'):.4g} g/h (below the dry region "
-                     f"{vap('mdot_vap_below'):.4g}, dry region {vap('mdot_vap_dry'):.4g})")
-    return lines
-
-
-def _ring_panels(cols, last, th, axes):
-    """Ring lift, minimum film and friction of the three rings (where those units ran)."""
-    panels = (("RingDynamics.lift{i}", "m", "um", "ring lift [um]"),
-              ("RingLinerLubrication.h_min{i}", "m", "um", "minimum film [um]"),
-              ("RingLinerLubrication.F_fric{i}", "N/m", None, "friction [N/m]"))
-    for ax, (pattern, unit, display, label) in zip(axes, panels):
-        for i in (1, 2, 3):
-            key = pattern.format(i=i)
-            if key in cols:
-                v = cols[key][last]
-                ax.plot(th, _display(v, unit, display) if display else v, label=f"ring {i}")
-        ax.set_ylabel(label)
-        if ax.lines:
-            ax.legend(loc="upper right", fontsize=8)
-
-
-def plot_cycle(result, path, title="") -> Path:
-    """Last cycle: cylinder and land pressures, piston motion, ring lift, minimum film,
-    friction, and the oil film on the second land (24 sectors x 2 halves)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    cols = result["columns"]
-    last, th = last_cycle(cols["CrankKinematics.theta"])
-    fig, axes = plt.subplots(6, 1, figsize=(8, 16))
-    if "EngineCycle.p_cyl" in cols:
-        axes[0].plot(th, _display(cols["EngineCycle.p_cyl"][last], "Pa", "bar"), label="cylinder")
-        for vessel in ("crown", "land2", "land3"):
-            key = f"GasNetwork.p_{vessel}"
-            if key in cols:
-                axes[0].plot(th, _display(cols[key][last], "Pa", "bar"), label=vessel)
-        axes[0].set_yscale("log")
-        axes[0].set_ylabel("pressure [bar]")
-        axes[0].legend(loc="upper right")
-    ax = axes[1]
-    ax.plot(th, _display(cols["CrankKinematics.x_p"][last], "m", "mm"), label="x_p [mm]")
-    ax.plot(th, cols["CrankKinematics.v_p"][last], label="v_p [m/s]")
-    ax.set_ylabel("piston motion")
-    ax.legend(loc="upper right")
-    _ring_panels(cols, last, th, axes[2:5])
-    ax = axes[5]
-    if "OilTransport.h_upper1" in cols:
-        sectors = [k for k in range(1, 25)]
-        field = np.array([cols[f"OilTransport.h_{half}{k}"][last][-1] for half in ("upper", "lower")
-                          for k in sectors]).reshape(2, 24) * 1e6
-        im = ax.imshow(field, aspect="auto", extent=(0, 360, 1, 0), cmap="viridis")
-        fig.colorbar(im, ax=ax, label="film [um]")
-        ax.set_xlabel("circumferential position [deg] (second land at the end of the run)")
-        ax.set_ylabel("land half")
-    else:
-        ax.set_visible(False)
-    for a in axes[:5]:
-        a.grid(True, alpha=0.3)
-        a.set_xlim(th[0], th[-1])
-        a.set_xlabel("crank angle [deg] (360 = firing TDC)")
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
-
-
-def plot_loc(table, path, title="") -> Path:
-    """LOC by mechanism and oil on the second land against the cycle number."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
-    n = table["cycle [-]"]
-    for mech in ("up_scraping", "reverse_flow", "vaporization", "total"):
-        key = f"LOC_{mech} [g/h]"
-        if key in table:
-            axes[0].plot(n, table[key], label=mech.replace("_", " "))
-    axes[0].set_ylabel("LOC [g/h]")
-    axes[0].legend(loc="upper right")
-    if "oil_land2 [mg]" in table:
-        axes[1].plot(n, table["oil_land2 [mg]"])
-    axes[1].set_ylabel("oil on the second land [mg]")
-    axes[1].set_xlabel("cycle")
-    for a in axes:
-        a.grid(True, alpha=0.3)
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return Path(path)
