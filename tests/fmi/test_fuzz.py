@@ -21,7 +21,8 @@ from ringfmu.fmi.catalog import UNITS
 
 from .host import Host
 
-CASES = int(os.environ.get("RINGFMU_FUZZ_CASES", "1000"))
+# cases per unit: 150 in the default run, 1000 in .ci/run (RINGFMU_FUZZ_CASES)
+CASES = int(os.environ.get("RINGFMU_FUZZ_CASES", "150"))
 FMI_ERROR = 3
 #: parameters left at their defaults: each makes a case cost seconds (an iterated
 #: closed-cycle solve), which 1000 cases cannot afford; their refusals are tested in
