@@ -70,3 +70,71 @@ def test_reset_returns_to_the_state_right_after_instantiation(fmu_dir, tmp_path)
     assert host.outputs() == fresh.outputs()
     host.close()
     fresh.close()
+
+
+class _Exploit:
+    """A pickle that, loaded, would create a file: what a crafted state file could do."""
+
+    def __init__(self, path):
+        self.path = path
+
+    def __reduce__(self):
+        return (open, (str(self.path), "w"))
+
+
+def _errors(host):
+    return " ".join(text for status, text in host.messages)
+
+
+def test_a_crafted_state_that_would_run_code_is_refused_and_runs_nothing(fmu_dir, tmp_path):
+    import pickle
+
+    from fmpy.fmi1 import FMICallException
+
+    host = Host(fmu_dir / "CrankKinematics.fmu", tmp_path).initialize()
+    blob = host.fmu.serializeFMUstate(host.fmu.getFMUstate())
+    target = tmp_path / "pwned"
+    real = pickle.loads(bytes(blob))
+    crafted = pickle.dumps({**real, "values": {**real["values"], "x": _Exploit(target)}})
+    with pytest.raises(FMICallException):
+        host.fmu.deSerializeFMUstate(crafted)
+    assert not target.exists()
+    assert "builtins.open" in _errors(host) or "io.open" in _errors(host)
+    with pytest.raises(FMICallException):  # not a pickle at all
+        host.fmu.deSerializeFMUstate(b"\x00garbage")
+    assert "cannot be read" in _errors(host)
+    host.close()
+
+
+def test_a_state_of_another_unit_or_format_is_refused(fmu_dir, tmp_path):
+    import pickle
+
+    from fmpy.fmi1 import FMICallException
+
+    crank = Host(fmu_dir / "CrankKinematics.fmu", tmp_path).initialize()
+    cycle = Host(fmu_dir / "EngineCycle.fmu", tmp_path).initialize()
+    other = cycle.fmu.getFMUstate()
+    with pytest.raises(FMICallException):  # another unit's live handle
+        crank.fmu.setFMUstate(other)
+    assert "FMU state of EngineCycle" in _errors(crank) and "cannot be set on CrankKinematics" in _errors(crank)
+    real = pickle.loads(bytes(crank.fmu.serializeFMUstate(crank.fmu.getFMUstate())))
+    with pytest.raises(FMICallException):
+        crank.fmu.deSerializeFMUstate(pickle.dumps({**real, "format": 99}))
+    assert "format 99" in _errors(crank)
+    crank.close()
+    cycle.close()
+
+
+def test_a_state_with_an_out_of_range_value_is_refused_naming_it(fmu_dir, tmp_path):
+    import pickle
+
+    from fmpy.fmi1 import FMICallException
+
+    host = Host(fmu_dir / "CrankKinematics.fmu", tmp_path).initialize()
+    real = pickle.loads(bytes(host.fmu.serializeFMUstate(host.fmu.getFMUstate())))
+    bad = host.fmu.deSerializeFMUstate(pickle.dumps({**real, "values": {**real["values"], "bore": -1.0}}))
+    with pytest.raises(FMICallException):
+        host.fmu.setFMUstate(bad)
+    assert "bore = -1 m is outside the valid range" in _errors(host)
+    host.fmu.doStep(0.0, H)  # the instance is unharmed
+    host.close()

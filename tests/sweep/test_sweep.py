@@ -160,3 +160,21 @@ def test_a_failed_oil_transport_keeps_the_scraping_of_its_arrangement(tmp_path, 
     assert row["up_scraping"] > 0.0 and not row["transport"]
     table = {r["mechanism"]: r for r in report.ranges(res["rows"], res["baseline"], sc)}
     assert "total" not in table and table["up_scraping"]["arrangements"] == 1
+
+
+def test_a_crafted_baseline_is_refused_and_runs_nothing(tmp_path):
+    import pickle
+
+    from ringfmu.sweep.store import Store
+
+    target = tmp_path / "pwned"
+
+    class Exploit:
+        def __reduce__(self):
+            return (open, (str(target), "w"))
+
+    store = Store(tmp_path / "sweep", {"scenario": "x"})
+    store.baseline_path.write_bytes(pickle.dumps({"recording": Exploit()}))
+    with pytest.raises(ValueError, match="baseline.pkl is not a sweep baseline: they name"):
+        store.baseline()
+    assert not target.exists()

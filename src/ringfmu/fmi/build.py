@@ -36,8 +36,9 @@ _GUID_NAMESPACE = uuid.UUID("6f1c2a40-1b9e-4a51-9d55-2f7c3e5b8a10")
 
 
 def _code_files() -> list[Path]:
-    """The ringfmu sources a unit needs at run time: package root, units, physics, fmi."""
-    files = [PACKAGE / "__init__.py", PACKAGE / "units.py"]
+    """The ringfmu sources a unit needs at run time: package root, units, datapickle,
+    physics, fmi."""
+    files = [PACKAGE / "__init__.py", PACKAGE / "units.py", PACKAGE / "datapickle.py"]
     for sub in ("physics", "fmi"):
         files += sorted(p for p in (PACKAGE / sub).rglob("*.py")
                         if "__pycache__" not in p.parts and p.name != "build.py")

@@ -7,7 +7,8 @@ of a real unit and pythonfmu leaves out:
   the FMI state machine); a bad value raises :class:`FmiError`, is logged with the
   variable's name, value and valid range, and is not applied;
 * the full internal state (not only the registered variables) is captured by
-  get/set FMU state and serialised with pickle;
+  get/set FMU state, which names its unit and build (``state``); serialized bytes are
+  read by an unpickler that builds data only;
 * outputs that feed inputs through directly are recomputed when an input changes.
 
 Hooks for a unit: ``check_parameters()`` (cross-parameter checks, returns problems),
@@ -18,13 +19,13 @@ from __future__ import annotations
 
 import copy
 import functools
-import pickle
 import traceback
 
 from pythonfmu.enums import Fmi2Causality, Fmi2Status, Fmi2Variability
 from pythonfmu.fmi2slave import Fmi2Slave
 from pythonfmu.variables import Boolean, Integer, Real, String
 
+from . import state as fmu_state
 from .interface import FmiError, Var
 
 _PYTHONFMU_TYPES = {"Real": Real, "Integer": Integer, "Boolean": Boolean, "String": String}
@@ -168,21 +169,50 @@ class RingSlave(Fmi2Slave):
     @fmi_entry
     def _get_fmu_state(self):
         keep = set(self.shared_state)
-        return {k: (v if k in keep else copy.deepcopy(v))
-                for k, v in self.__dict__.items() if k not in _NOT_STATE}
+        return fmu_state.wrap(type(self).__name__, self.fmu_guid or "",
+                              {k: (v if k in keep else copy.deepcopy(v))
+                               for k, v in self.__dict__.items() if k not in _NOT_STATE})
 
     @fmi_entry
     def _set_fmu_state(self, state):
+        values = fmu_state.check(state, type(self).__name__, self.fmu_guid or "")
+        for var in self.interface:  # a state's settable values obey their declarations
+            if var.causality in ("parameter", "input") and var.name in values:
+                var.check(values[var.name])
         keep = set(self.shared_state)
-        self.__dict__.update({k: (v if k in keep else copy.deepcopy(v)) for k, v in state.items()})
+        new = {k: (v if k in keep else copy.deepcopy(v)) for k, v in values.items()}
+        if keep - set(new):  # deserialized: the objects built from the parameters
+            new.update(self._shared_for(new))
+        self.__dict__.update(new)
 
-    @staticmethod
-    def _fmu_state_to_bytes(state) -> bytes:
-        return pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
+    def _shared_for(self, values) -> dict:
+        """The shared_state objects for a state's parameters: this instance's own when it
+        was set up with the same parameters, else built anew by setup()."""
+        params = [v.name for v in self.interface if v.causality == "parameter"]
+        same = all(getattr(self, n) == values.get(n) for n in params)
+        if not (same and not self._dirty_setup and all(hasattr(self, k) for k in self.shared_state)):
+            saved = dict(self.__dict__)
+            self.__dict__.update(values)
+            try:
+                problems = self.check_parameters()
+                if problems:
+                    raise FmiError("; ".join(problems))
+                self.setup()
+                built = {k: getattr(self, k) for k in self.shared_state}
+            finally:
+                self.__dict__.clear()
+                self.__dict__.update(saved)
+            return built
+        return {k: getattr(self, k) for k in self.shared_state}
 
-    @staticmethod
-    def _fmu_state_from_bytes(data: bytes):
-        return pickle.loads(data)
+    def _fmu_state_to_bytes(self, state) -> bytes:
+        return fmu_state.to_bytes(state, set(self.shared_state))
+
+    @fmi_entry
+    def _fmu_state_from_bytes(self, data: bytes):
+        state = fmu_state.from_bytes(data, RingSlave.__module__.split(".")[0])
+        fmu_state.check(state, type(self).__name__, self.fmu_guid or "")
+        return state
 
     def _fmi_pop_logs(self):
         """Queued log messages as (status, category, text), for the binary to forward."""
@@ -258,7 +288,7 @@ class RingSlave(Fmi2Slave):
                 self._dirty_outputs = True
 
 
-_NOT_STATE = frozenset({"vars", "log_queue", "_by_vr"})
+_NOT_STATE = frozenset({"vars", "log_queue", "_by_vr", "_vr_of_type"})
 
 
 def _zero(var: Var):

@@ -14,7 +14,7 @@ resumed; the resumed run equals the uninterrupted one.
 """
 from __future__ import annotations
 
-import pickle
+import hashlib
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 from tqdm import tqdm
 
+from .. import datapickle
 from .algorithm import GaussSeidel
 from .execution import Execution, Unit, _open, fmu_paths, prepare  # noqa: F401 (the master's API)
 from .observers import CycleStatistics, UnitRecorder
@@ -61,6 +62,9 @@ class MasterState:
     last_recorded: list | None = None  # the last complete one
 
 
+SAVE_FORMAT = 1
+
+
 class Master:
     """The units of a scenario, their coupling and the stepping rules."""
 
@@ -75,7 +79,7 @@ class Master:
         if driver is not None and abs(driver.step_deg - scenario.step_deg) > 1e-12:
             raise ValueError(f"driver recorded at {driver.step_deg:g} deg cannot drive a run at "
                              f"{scenario.step_deg:g} deg")
-        paths = paths or fmu_paths(fmu_dir, scenario.units, scenario.fmu_files)
+        paths = self.paths = paths or fmu_paths(fmu_dir, scenario.units, scenario.fmu_files)
         opener = opener or _open  # a test may put an in-process reference behind the same calls
         self.units: list[Unit] = [opener(name, str(paths[name]), scenario.start_values[name])
                                   for name in scenario.units]
@@ -136,14 +140,37 @@ class Master:
         self.replay.end_of_cycle(st)
 
     # --- save and resume ---------------------------------------------------------------
+    def digest(self) -> dict:
+        """What a saved run belongs to: the scenario's contents and every FMU's bytes."""
+        return {"scenario": self.sc.digest, "step_deg": self.sc.step_deg,
+                "fmus": {u: hashlib.sha256(Path(p).read_bytes()).hexdigest()
+                         for u, p in sorted(self.paths.items())}}
+
     def save(self, path):
-        with Path(path).open("wb") as f:
-            pickle.dump({"scenario": self.sc.path.name, "units": self.ex.fmu_states(),
-                         "master": self.state}, f)
+        """The run's state, written whole (a temporary file renamed into place)."""
+        path = Path(path)
+        tmp = path.with_name(f".{path.name}.tmp")
+        tmp.write_bytes(datapickle.dumps({"format": SAVE_FORMAT, "name": self.sc.path.name,
+                                          "digest": self.digest(), "units": self.ex.fmu_states(),
+                                          "master": self.state}))
+        tmp.replace(path)
 
     def restore(self, path):
-        with Path(path).open("rb") as f:
-            data = pickle.load(f)
+        """Continue a saved run; refused (one line) unless it was saved from this scenario's
+        contents and these FMUs.  The file is read as data only (``datapickle``)."""
+        try:
+            data = datapickle.loads(Path(path).read_bytes(), classes=(MasterState,))
+        except OSError as err:
+            raise ValueError(f"{path}: cannot read the saved run ({err.strerror})") from None
+        except datapickle.UnsafePickle as err:
+            raise ValueError(f"{path} is not a saved ringfmu run: {err}") from None
+        if not (isinstance(data, dict) and data.get("format") == SAVE_FORMAT
+                and isinstance(data.get("master"), MasterState)):
+            raise ValueError(f"{path} is not a saved ringfmu run of format {SAVE_FORMAT}")
+        if data["digest"] != self.digest():
+            raise ValueError(f"{path} was saved from {data['name']} with other scenario contents, "
+                             f"step or FMUs than {self.sc.path.name} has now; resume it with the "
+                             f"scenario and FMUs it was saved with")
         self.ex.set_fmu_states(data["units"])
         self.state = data["master"]
 
@@ -188,6 +215,9 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
         master.initialize()
         if resume:
             master.restore(resume)
+            if master.state.cycle >= cycles:
+                raise ValueError(f"{resume} holds {master.state.cycle} cycles already: nothing to "
+                                 f"do for {cycles} cycles (ask for more)")
         st = master.state
         st.clock = time.perf_counter()
         n_steps = cycles * master.steps_per_cycle

@@ -37,6 +37,8 @@ class Scenario:
     displacement: float = 0.0  # swept volume of the cylinder [m^3], for g/kWh
     #: FMU files of units that are not in the FMU folder (e.g. FMUs not built by ringfmu)
     fmu_files: dict = field(default_factory=dict)
+    #: digest of what the scenario was read from (a saved run belongs to it)
+    digest: str = ""
 
     def __post_init__(self):
         if not self.slow_step_deg:

@@ -5,8 +5,10 @@ from __future__ import annotations
 
 import json
 import os
-import pickle
 from pathlib import Path
+
+from .. import datapickle
+from ..master.recording import Recording
 
 
 class Store:
@@ -57,11 +59,17 @@ class Store:
         self._append(self.failures_path, {"key": key, "error": error})
 
     def baseline(self):
-        if self.baseline_path.exists():
-            return pickle.loads(self.baseline_path.read_bytes())
-        return None
+        """Stage A's results, read as data only (``datapickle``); a corrupt file is one
+        line naming it."""
+        if not self.baseline_path.exists():
+            return None
+        try:
+            return datapickle.loads(self.baseline_path.read_bytes(), classes=(Recording,))
+        except datapickle.UnsafePickle as err:
+            raise ValueError(f"{self.baseline_path} is not a sweep baseline: {err}; remove it "
+                             f"to compute the baseline anew") from None
 
     def save_baseline(self, base):
         tmp = self.baseline_path.with_suffix(".tmp")
-        tmp.write_bytes(pickle.dumps(base))
+        tmp.write_bytes(datapickle.dumps(base))
         tmp.replace(self.baseline_path)

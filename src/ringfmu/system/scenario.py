@@ -13,6 +13,7 @@ section that sets a derived parameter again is refused.
 """
 from __future__ import annotations
 
+import hashlib
 import math
 import tomllib
 from pathlib import Path
@@ -177,10 +178,12 @@ def load(path, fmu_dir="fmus") -> Scenario:
         starts["CrankKinematics"]["omega"] = desc["engine"]["speed"]
     engine = desc["engine"]
     name = data.get("name", path.stem)
+    sources = [path] + ([path.parent / data["ring_pack"]] if "ring_pack" in data else [])
     return Scenario(name=text(name, f"{path}: name"), path=path, speed=engine["speed"],
                     units=coupling_order(listed, connections), start_values=starts,
                     connections=connections, report=wiring.REPORT, fmu_files=files,
                     displacement=math.pi / 4 * engine["bore"] ** 2 * engine["stroke"],
+                    digest=hashlib.sha256(b"".join(p.read_bytes() for p in sources)).hexdigest(),
                     **_run(path, data.get("run", {}), listed))
 
 
