@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import zipfile
 from pathlib import Path
 
 from . import MODELS, SCENARIOS
@@ -38,6 +39,8 @@ def _validate(args):
     paths = [Path(p) for p in args.fmus] or list(ensure_built(args.dest).values())
     failed = 0
     for path in paths:
+        if not zipfile.is_zipfile(path):
+            raise ValueError(f"{path}: {'no such file' if not path.exists() else 'not an FMU (no zip archive)'}")
         problems = validate_fmu(str(path))
         print(f"{path}: {'ok' if not problems else f'{len(problems)} problem(s)'}")
         for p in problems:
@@ -46,11 +49,25 @@ def _validate(args):
     return 1 if failed else 0
 
 
+def _check_outputs(out: Path, save=None):
+    """One line now for an output that cannot be written, not after the run."""
+    if out.exists() and not out.is_dir():
+        raise ValueError(f"--out {out} is a file; it must be a folder (made if missing)")
+    if save:
+        folder = Path(save).resolve().parent
+        if not folder.is_dir():
+            raise ValueError(f"--save {save}: the folder {folder} does not exist")
+        if Path(save).is_dir():
+            raise ValueError(f"--save {save} is a folder; it must name a file")
+
+
 def _simulate(args):
     from .fmi.build import ensure_built
     from .master import cosim, results, scenario as run_scenario, ssp
     from .system import report as pack_report, scenario
 
+    out = Path(args.out or Path("results") / Path(args.scenario).stem)
+    _check_outputs(out, args.save)  # before anything is computed: a run is not lost at its end
     ensure_built(args.dest)
     sc = scenario.load(args.scenario, args.dest)
     # the master steps the system as an SSP: the same file other tools load
@@ -58,7 +75,6 @@ def _simulate(args):
     system = ssp.write_ssp(Path(args.dest) / f"{sc.path.stem}.ssp", {u: paths[u] for u in sc.units},
                            sc.connections, [sc])
     sc = run_scenario.from_ssp(sc, system)
-    out = Path(args.out or Path("results") / sc.path.stem)
     out.mkdir(parents=True, exist_ok=True)
     result = cosim.run(sc, fmu_dir=args.dest, cycles=args.cycles, progress=not args.quiet,
                        save=args.save, resume=args.resume)
@@ -81,6 +97,12 @@ def _sweep(args):
     from .sweep import arrangements, engine, report, stages
     from .system import scenario
 
+    if args.workers < 1:
+        raise ValueError(f"--workers {args.workers}: at least 1 worker process is needed "
+                         f"(--serial runs without Dask)")
+    _check_outputs(Path(args.out or Path("results") / f"{Path(args.scenario).stem}_sweep"))
+    if args.scheduler:
+        engine.check_scheduler(args.scheduler)
     ensure_built(args.dest)
     sc = scenario.load(args.scenario, args.dest)
     phi1 = sc.start_values.get("RingDynamics", {}).get("phi_gap1", 0.0)
@@ -100,7 +122,10 @@ def _sweep(args):
     if not rows:
         raise RuntimeError(f"no arrangement finished ({len(res['failures'])} failed)")
     table = report.ranges(rows, res["baseline"], sc)
-    print(f"{len(rows)} of {len(arrs)} arrangements done, {len(res['failures'])} failed this run")
+    partial = [r for r in rows if r.get("transport_error")]
+    print(f"{len(rows)} of {len(arrs)} arrangements done, {len(res['failures']) + len(partial)} "
+          f"failed ({len(res['failures'])} this run, {len(partial)} with their oil transport "
+          f"failed: scraping known, reverse flow and total not)")
     for r in table:
         print(f"  {r['mechanism']:>13}: {r['min [g/h]']:.3g} - {r['max [g/h]']:.3g} g/h "
               f"({r['min [g/kWh]']:.3g} - {r['max [g/kWh]']:.3g} g/kWh) over "
@@ -113,7 +138,7 @@ def _sweep(args):
     written = (report.write_ranges(table, out / "ranges.csv"), report.write_rows(rows, out / "arrangements.csv"),
                report.plot_scraping(rows, out / "scraping.png", title=sc.name))
     print("wrote " + ", ".join(map(str, written)))
-    return 0 if not res["failures"] else 1
+    return 0 if not (res["failures"] or partial) else 1
 
 
 def _train_flowfield(args):

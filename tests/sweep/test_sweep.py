@@ -178,3 +178,24 @@ def test_a_crafted_baseline_is_refused_and_runs_nothing(tmp_path):
     with pytest.raises(ValueError, match="baseline.pkl is not a sweep baseline: they name"):
         store.baseline()
     assert not target.exists()
+
+
+def test_a_torn_last_line_loses_no_arrangement_and_a_keyless_line_is_skipped(tmp_path):
+    from ringfmu.sweep.store import Store
+
+    store = Store(tmp_path / "sweep", {"scenario": "x"})
+    store.add({"key": "a", "v": 1})
+    with store.results_path.open("a") as f:  # a crash in the middle of a line
+        f.write('{"key": "b", "v"')
+    store.add({"key": "c", "v": 3})
+    with store.results_path.open("a") as f:
+        f.write('{"no_key": 1}\n')
+    assert set(store.results()) == {"a", "c"}
+
+
+def test_a_sweep_folder_refuses_another_scenario_content(tmp_path):
+    from ringfmu.sweep.store import Store
+
+    Store(tmp_path / "sweep", {"scenario": "x.toml", "digest": {"scenario": "1"}})
+    with pytest.raises(ValueError, match="holds a sweep of x.toml with other scenario contents"):
+        Store(tmp_path / "sweep", {"scenario": "x.toml", "digest": {"scenario": "2"}})

@@ -154,3 +154,16 @@ def test_the_wiring_names_only_ports_the_units_declare(fmu_dir):
 def test_build_takes_dest_after_the_subcommand(tmp_path, capsys):
     assert main(["build", "--dest", str(tmp_path / "fmus")]) == 0
     assert (tmp_path / "fmus" / "RingPack.ssp").is_file() and (tmp_path / "fmus" / "GasNetwork.fmu").is_file()
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["sweep", str(DEFAULT), "--workers", "0"], "--workers 0: at least 1 worker process"),
+    (["sweep", str(DEFAULT), "--scheduler", "tcp://127.0.0.1:9"], "--scheduler tcp://127.0.0.1:9: no Dask scheduler answers"),
+    (["validate", str(DEFAULT)], "isuzu_4jj1_2000rpm.toml: not an FMU"),
+    (["simulate", str(DEFAULT), "--out", str(DEFAULT)], "--out " + str(DEFAULT) + " is a file"),
+    (["simulate", str(DEFAULT), "--save", "/nonexistent/folder/run.state"], "--save /nonexistent/folder/run.state: the folder /nonexistent/folder does not exist"),
+])
+def test_command_line_mistakes_are_one_line_before_anything_runs(fmu_dir, capsys, argv, message):
+    assert main(argv + ["--dest", str(fmu_dir)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and message in err[0], err

@@ -74,7 +74,10 @@ def run(sc, arrangements, folder, settings: stages.Settings, fmu_dir="fmus", wor
     """
     paths = ensure_built(fmu_dir, set(stages.BASELINE) | set(stages.TRANSPORT))
     blobs = {name: Path(p).read_bytes() for name, p in paths.items()}
-    meta = {"scenario": sc.path.name, "settings": asdict(settings)}
+    meta = {"scenario": sc.path.name, "settings": asdict(settings),
+            # results belong to the scenario's contents and the FMUs, not to a file name
+            "digest": {"scenario": sc.digest,
+                       "fmus": {n: hashlib.sha256(b).hexdigest() for n, b in sorted(blobs.items())}}}
     store = Store(folder, meta)
     base = store.baseline()
     if base is None or "base_track" not in base:  # none yet, or from before the base track
@@ -110,6 +113,16 @@ def run(sc, arrangements, folder, settings: stages.Settings, fmu_dir="fmus", wor
         _distributed(sc, settings, todo, base, blobs, workers, scheduler, retries, finished)
     bar.close()
     return {"rows": rows, "failures": failed, "baseline": base, "computed": len(todo)}
+
+
+def check_scheduler(address, timeout=10.0):
+    """One line now when the Dask scheduler cannot be reached (not after the baseline)."""
+    from dask.distributed import Client
+
+    try:
+        Client(address, timeout=timeout).close()
+    except (OSError, TimeoutError, ValueError) as err:
+        raise ValueError(f"--scheduler {address}: no Dask scheduler answers there ({err})") from None
 
 
 def _distributed(sc, settings, todo, base, blobs, workers, scheduler, retries, finished):

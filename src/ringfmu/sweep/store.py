@@ -21,7 +21,9 @@ class Store:
         if meta_path.exists():
             old = json.loads(meta_path.read_text())
             if old != meta:
-                raise ValueError(f"{self.folder} holds a sweep with other settings ({old}); "
+                what = ("other scenario contents or FMUs" if old.get("digest") != meta.get("digest")
+                        else f"other settings ({old.get('settings')})")
+                raise ValueError(f"{self.folder} holds a sweep of {old.get('scenario')} with {what}; "
                                  f"use another --out or remove it to start anew")
         else:
             meta_path.write_text(json.dumps(meta, indent=1))
@@ -38,7 +40,8 @@ class Store:
                     row = json.loads(line)
                 except json.JSONDecodeError:
                     continue
-                out[row["key"]] = row
+                if isinstance(row, dict) and isinstance(row.get("key"), str):
+                    out[row["key"]] = row
         return out
 
     def failures(self) -> list:
@@ -47,8 +50,10 @@ class Store:
         return [json.loads(line) for line in self.failures_path.read_text().splitlines() if line]
 
     def _append(self, path, row):
+        torn = path.exists() and path.stat().st_size and path.read_bytes()[-1:] != b"\n"
         with path.open("a") as f:
-            f.write(json.dumps(row) + "\n")
+            # a line cut off by a crash stays alone on its line: the next one starts anew
+            f.write(("\n" if torn else "") + json.dumps(row) + "\n")
             f.flush()
             os.fsync(f.fileno())
 
