@@ -144,12 +144,16 @@ def test_killing_a_worker_mid_sweep_still_completes_every_arrangement(serial, tm
 
 
 def test_a_failed_oil_transport_keeps_the_scraping_of_its_arrangement(tmp_path, sc):
-    """Near alignment of the oil ring gap with the second ring gap (140 vs 130 deg) the
-    top ring scrapes some 5 g/h of streak oil onto the second land, all at one point:
-    the land floods there within the first cycle, outside seed 000 Eq. 15.  The
-    arrangement keeps its scraping; its reverse flow (hence total) is unknown."""
+    """A land whose clearance is a tenth of the drawing's (20 um) cannot hold the oil the
+    top ring scrapes onto it near alignment of the oil ring gap with the second ring gap
+    (140 vs 130 deg): it floods, outside seed 000 Eq. 15.  The arrangement keeps its
+    scraping; its reverse flow (hence total) is unknown, and it counts as failed."""
+    from dataclasses import replace
+
     settings = stages.Settings(step_deg=2.0, baseline_cycles=1, transport_cycles=1,
                                transport_step_deg=2.0)
+    tight = dict(sc.start_values["OilTransport"], c_land2=2e-5)
+    sc = replace(sc, start_values={**sc.start_values, "OilTransport": tight})
     arr = arrangements.Arrangement(0.0, 130.0, 140.0)
     res = engine.run(sc, [arr], tmp_path, settings, serial=True, progress=False)
     assert not res["failures"]
