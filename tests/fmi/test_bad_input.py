@@ -300,3 +300,56 @@ def test_refused_input_keeps_what_was_evaporated(vapor):
     assert _error_status(lambda: vapor.set(p_cyl=-5.0)) == 3
     vapor.fmu.doStep(40e-4, 1e-4)
     assert vapor.get("m_vap") > before > 0.0
+
+
+def test_after_terminate_inputs_and_setup_experiment_are_refused(crank):
+    crank.initialize()
+    crank.fmu.doStep(0.0, 1e-4)
+    crank.fmu.terminate()
+    assert _error_status(lambda: crank.set(omega=100.0)) == 3
+    assert any("not allowed after fmi2Terminate" in m for m in crank.errors())
+    assert _error_status(lambda: crank.fmu.setupExperiment(startTime=0.0)) == 3
+    assert any("fmi2SetupExperiment is not allowed in terminated" in m for m in crank.errors())
+
+
+def test_an_empty_guid_is_refused(fmu_dir, tmp_path):
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    md = read_model_description(str(fmu_dir / "CrankKinematics.fmu"))
+    fmu = FMU2Slave(guid="", unzipDirectory=extract(str(fmu_dir / "CrankKinematics.fmu"),
+                                                     unzipdir=str(tmp_path / "x")),
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="test")
+    with pytest.raises(Exception):
+        fmu.instantiate()
+
+
+def test_a_step_from_another_time_than_the_units_is_refused(crank):
+    crank.initialize()
+    crank.fmu.doStep(0.0, 1e-4)
+    for t in (5e-4, 0.0):  # a jump ahead, a jump back
+        assert _error_status(lambda: crank.fmu.doStep(t, 1e-4)) == 3
+        assert any("is not the unit's time 0.0001 s" in m for m in crank.errors())
+    crank.fmu.doStep(1e-4, 1e-4)  # from where it is, it goes on
+    assert crank.get("theta") == pytest.approx(math.degrees(209.43951023931953 * 2e-4), rel=1e-9)
+
+
+@pytest.mark.parametrize("h", [1e9, 1e300])
+def test_a_step_that_overflows_the_cycle_count_is_refused(crank, h):
+    crank.initialize()
+    assert _error_status(lambda: crank.fmu.doStep(0.0, h)) == 3
+    assert any("takes the Integer output cycle past 2147483647" in m for m in crank.errors())
+    assert crank.get("cycle") == 0
+
+
+@pytest.mark.parametrize("species, text", [
+    ("docosane, docosane", "names a species twice"),
+    ("water", "species 'water' boils at 373.1"),
+    ("methane", "species 'methane' boils at 111."),
+])
+def test_what_is_no_oil_pseudo_species_is_refused_in_one_line(unit, species, text):
+    vap = unit("LinerVaporization")
+    n = len(species.split(","))
+    _initialization_fails(vap, text, species=species, **{f"x{k}": (1.0 / n if k <= n else 0.0)
+                                                         for k in range(1, 7)})
+    assert not any("Traceback" in m for m in vap.errors())

@@ -13,6 +13,7 @@ Each FMU holds
 from __future__ import annotations
 
 import hashlib
+import os
 import site
 import subprocess
 import sys
@@ -112,6 +113,20 @@ def build_unit(name: str, dest: Path, binary: Path, bid: str) -> Path:
     tool = f"ringfmu {bid} (slave base: pythonfmu {pythonfmu.__version__})"
     module = sys.modules[cls.__module__].__name__.rsplit(".", 1)[1]
     path = dest / f"{name}.fmu"
+    # written beside, renamed into place: a concurrent run or a killed build never
+    # leaves a half-written .fmu where a reader finds it
+    fd, tmp = tempfile.mkstemp(prefix=f".{name}-", suffix=".fmu.tmp", dir=dest)
+    os.close(fd)
+    try:
+        _write_fmu(Path(tmp), cls, name, binary, package, entry, guid, tool, module)
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return path
+
+
+def _write_fmu(path, cls, name, binary, package, entry, guid, tool, module):
     with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
         z.writestr("modelDescription.xml", model_description(cls, guid, tool))
         z.write(binary, f"binaries/linux64/{name}.so")
@@ -123,15 +138,17 @@ def build_unit(name: str, dest: Path, binary: Path, bid: str) -> Path:
             z.write(MODELS / res, f"resources/{res}")
         for f in sorted(Path(pythonfmu.__file__).parent.glob("*.py")):
             z.write(f, f"resources/pythonfmu/{f.name}")
-    return path
 
 
 def is_current(path: Path) -> bool:
     """True when the FMU at ``path`` was built from the present sources."""
     if not path.is_file():
         return False
-    with zipfile.ZipFile(path) as z:
-        return f"resources/{path.stem}_{build_id()}.py" in z.namelist()
+    try:
+        with zipfile.ZipFile(path) as z:
+            return f"resources/{path.stem}_{build_id()}.py" in z.namelist()
+    except (zipfile.BadZipFile, OSError):  # truncated by a killed build: built anew
+        return False
 
 
 def build(dest="fmus", names=None) -> list[Path]:

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import copy
 import functools
+import math
 import traceback
 
 from pythonfmu.enums import Fmi2Causality, Fmi2Status, Fmi2Variability
@@ -67,7 +68,7 @@ class RingSlave(Fmi2Slave):
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         guid = kwargs.get("guid")
-        if self.fmu_guid and guid and guid != self.fmu_guid:
+        if self.fmu_guid and guid != self.fmu_guid:
             raise FmiError(f"fmuGUID = {guid} does not match this FMU's guid {self.fmu_guid}")
         self.author = "ringfmu"
         self.version = _version()
@@ -106,7 +107,11 @@ class RingSlave(Fmi2Slave):
     # -- FMI entry points (names and signatures as pythonfmu's binary calls them) --
     @fmi_entry
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
-        self.time = float(start_time)
+        self._require(INSTANTIATED, "fmi2SetupExperiment")
+        start = float(start_time)
+        if not math.isfinite(start):
+            raise FmiError(f"startTime = {start_time} is not finite")
+        self.time = start
 
     @fmi_entry
     def enter_initialization_mode(self):
@@ -124,6 +129,12 @@ class RingSlave(Fmi2Slave):
         self._require(STEPPING, "fmi2DoStep")
         if not (step_size > 0.0 and step_size < float("inf")):
             raise FmiError(f"communicationStepSize = {step_size} is not valid; valid range (0, inf) s")
+        # the unit's state is at self.time: a step from elsewhere would silently skip or
+        # repeat time (a rollback is fmi2SetFMUstate to a state taken there)
+        if not abs(float(current_time) - self.time) <= 1e-9 * max(1.0, abs(self.time)):
+            raise FmiError(f"currentCommunicationPoint = {current_time!r} s is not the unit's time "
+                           f"{self.time!r} s; valid: the end of the last step (set an FMU state "
+                           f"to go back)")
         self.step(float(current_time), float(step_size))
         self.time = float(current_time) + float(step_size)
         self.compute_outputs()
@@ -269,6 +280,9 @@ class RingSlave(Fmi2Slave):
         return [getattr(self, v.name) for v in vars_]
 
     def _set(self, vrs, values, fmi_type):
+        if self._phase == TERMINATED:
+            raise FmiError("fmi2Set* is not allowed after fmi2Terminate; valid: fmi2Reset or "
+                           "fmi2FreeInstance")
         checked = []
         table = self._vr_of_type[fmi_type]
         for vr, value in zip(vrs, values):

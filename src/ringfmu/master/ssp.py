@@ -9,6 +9,7 @@ fmpy ships.
 """
 from __future__ import annotations
 
+import os
 import zipfile
 from pathlib import Path
 
@@ -131,12 +132,14 @@ def write_ssp(path, fmu_paths: dict, connections, scenarios=(), stop_time=0.12, 
             if k == 0:
                 bound[unit] = ref
     ssd = system_description(fmu_paths, connections, bound, stop_time, name=name)
-    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")  # renamed into place when whole
+    with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
         z.writestr("SystemStructure.ssd", ssd)
         for unit, fmu in fmu_paths.items():
             z.write(fmu, f"resources/{unit}.fmu")
         for ref, data in files.items():
             z.writestr(ref, data)
+    os.replace(tmp, path)
     return path
 
 

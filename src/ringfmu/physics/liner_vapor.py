@@ -50,6 +50,13 @@ class Species:
         return 133.3 * 10.0 ** (self.A - self.B / (self.C + T))
 
 
+#: normal boiling points of a lubricant's pseudo-species [K]: engine-oil base stocks
+#: distil from about 300 degC to beyond 600 degC (simulated distillation, ASTM D6417;
+#: seed 000's n-alkanes C22-C36 boil at 642-770 K); the lower bound keeps out water,
+#: gases and fuel light ends, the upper one the library's data range
+TB_LUBRICANT = (500.0, 1000.0)
+
+
 @functools.lru_cache(maxsize=None)
 def species_from_library(name: str) -> Species:
     """Species data from `chemicals`; raises ValueError for a name it does not know.
@@ -63,6 +70,11 @@ def species_from_library(name: str) -> Species:
     except Exception as err:  # chemicals raises a bare Exception for unknown names
         raise ValueError(f"species {name!r} is not known to the chemicals library") from err
     cas = meta.CASs
+    Tb = phase_change.Tb(cas)
+    lo, hi = TB_LUBRICANT
+    if not (Tb and lo <= Tb <= hi):
+        raise ValueError(f"species {name!r} boils at {Tb or float('nan'):g} K at 1 atm: it is no "
+                         f"oil pseudo-species; valid normal boiling points [{lo:g}, {hi:g}] K")
     Tc, Pc, omega = critical.Tc(cas), critical.Pc(cas), acentric.omega(cas)
     if not (Tc and Pc and omega):
         raise ValueError(f"species {name!r}: the chemicals library has no critical data")
@@ -70,8 +82,7 @@ def species_from_library(name: str) -> Species:
     log_p = np.log10(np.array([vapor_pressure.Lee_Kesler(t, Tc, Pc, omega) for t in T]) / 133.3)
     (A, B, C), _ = curve_fit(lambda t, a, b, c: a - b / (c + t), T, log_p, p0=(7.0, 2500.0, -80.0),
                              maxfev=20000)
-    Tb = phase_change.Tb(cas)
-    if Tb and not 0.5 < vapor_pressure.Lee_Kesler(Tb, Tc, Pc, omega) / 101325.0 < 2.0:
+    if not 0.5 < vapor_pressure.Lee_Kesler(Tb, Tc, Pc, omega) / 101325.0 < 2.0:
         raise ValueError(f"species {name!r}: the library's critical data and acentric factor "
                          f"(omega = {omega:g}) miss its normal boiling point {Tb:g} K by more "
                          f"than a factor 2; choose another species")

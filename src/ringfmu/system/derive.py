@@ -91,7 +91,7 @@ def liner_vaporization(d: Description) -> dict:
     p = {"bore": d["engine"]["bore"], "stroke": stroke, "z_ocr": ring_centre(d, 3), **_oil(d),
          "T_liner_top": d["liner"]["T_top"], "T_liner_bdc1": liner_temperature(d, stroke),
          "species": ", ".join(d.species), "phi_gap1": d["gaps"]["ring1"]}
-    p.update({f"x{k}": x for k, x in enumerate(d.fractions, 1)})
+    p.update({f"x{k}": d.fractions[k - 1] if k <= len(d.fractions) else 0.0 for k in range(1, 7)})
     return p
 
 

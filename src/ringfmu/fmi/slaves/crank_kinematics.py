@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 
 from ...physics import kinematics
-from ..interface import input_, output, parameter
+from ..interface import FmiError, input_, output, parameter
 from ..slave import RingSlave
 
 # Isuzu 4JJ1 (seed 003 Table 1); rod length and offset are not published there:
@@ -33,6 +33,8 @@ def crank_geometry(slave) -> kinematics.CrankGeometry:
     """The CrankGeometry described by a slave's GEOMETRY parameters."""
     return kinematics.CrankGeometry(slave.bore, slave.stroke, slave.rod_length,
                                     slave.pin_offset, slave.compression_ratio)
+
+CYCLE_MAX = 2**31 - 1  # the largest fmi2Integer
 
 
 class CrankKinematics(RingSlave):
@@ -67,6 +69,10 @@ class CrankKinematics(RingSlave):
 
     def step(self, t, h):
         theta = self._theta + math.degrees(self.omega * h)
+        if not (math.isfinite(theta) and self._cycle + theta // 720.0 <= CYCLE_MAX):
+            raise FmiError(f"a step of {h:g} s at omega = {self.omega:g} rad/s takes the Integer "
+                           f"output cycle past {CYCLE_MAX}; valid: steps that keep it within "
+                           f"[0, {CYCLE_MAX}]")
         turns = int(theta // 720.0)
         self._theta, self._cycle = theta - 720.0 * turns, self._cycle + turns
 

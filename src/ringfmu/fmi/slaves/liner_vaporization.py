@@ -101,6 +101,8 @@ class LinerVaporization(RingSlave):
     def check_parameters(self):
         problems = oil_problems(self)
         names = self._names()
+        if len({n.lower() for n in names}) != len(names):
+            problems.append(f"species = {self.species!r} names a species twice; valid: each once")
         if not 1 <= len(names) <= N_SPECIES:
             problems.append(f"species = {self.species!r} names {len(names)} species; valid: 1 to "
                             f"{N_SPECIES}")
