@@ -49,10 +49,12 @@ def _validate(args):
     return 1 if failed else 0
 
 
-def _check_outputs(out: Path, save=None):
+def _check_outputs(out: Path, save=None, save_every=None):
     """One line now for an output that cannot be written, not after the run."""
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} is a file; it must be a folder (made if missing)")
+    if save_every is not None and (save_every < 1 or not save):
+        raise ValueError(f"--save-every {save_every}: needs --save F and N >= 1 cycles")
     if save:
         folder = Path(save).resolve().parent
         if not folder.is_dir():
@@ -67,7 +69,7 @@ def _simulate(args):
     from .system import report as pack_report, scenario
 
     out = Path(args.out or Path("results") / Path(args.scenario).stem)
-    _check_outputs(out, args.save)  # before anything is computed: a run is not lost at its end
+    _check_outputs(out, args.save, args.save_every)  # before anything runs: nothing is lost at the end
     ensure_built(args.dest)
     sc = scenario.load(args.scenario, args.dest)
     # the master steps the system as an SSP: the same file other tools load
@@ -76,19 +78,24 @@ def _simulate(args):
                            sc.connections, [sc])
     sc = run_scenario.from_ssp(sc, system)
     out.mkdir(parents=True, exist_ok=True)
+    written = []
+
+    def write(result):  # the results first, then the state (cosim.run)
+        written.append(results.write_csv(result, out / "timeseries.csv"))
+        table = results.cycle_table(result, sc.displacement, sc.speed, sc.report)
+        written.append(results.write_table(table, out / "cycles.csv"))
+        written.append(pack_report.plot_cycle(result, out / "cycle.png", title=sc.name))
+        written.append(pack_report.plot_loc(table, out / "loc.png", title=sc.name))
+
     result = cosim.run(sc, fmu_dir=args.dest, cycles=args.cycles, progress=not args.quiet,
-                       save=args.save, resume=args.resume)
-    csv_path = results.write_csv(result, out / "timeseries.csv")
-    table = results.cycle_table(result, sc.displacement, sc.speed, sc.report)
-    results.write_table(table, out / "cycles.csv")
-    pack_report.plot_loc(table, out / "loc.png", title=sc.name)
+                       save=args.save, resume=args.resume, save_every=args.save_every,
+                       on_result=write)
     for cycle, text in result["events"]:
         print(f"  cycle {cycle}: {text}")
-    png = pack_report.plot_cycle(result, out / "cycle.png", title=sc.name)
     print(f"{sc.name}, last of {args.cycles or sc.cycles} cycles:")
     for line in pack_report.summary(result):
         print("  " + line)
-    print(f"wrote {csv_path}, {out / 'cycles.csv'}, {png} and {out / 'loc.png'}")
+    print("wrote " + ", ".join(map(str, written)) + (f" and the run's state {args.save}" if args.save else ""))
     return 0
 
 
@@ -115,9 +122,13 @@ def _sweep(args):
     out = Path(args.out or Path("results") / f"{sc.path.stem}_sweep")
     print(f"{sc.name}: {len(arrs)} gap arrangements ({args.grid:g} deg grid"
           f"{'' if args.no_refine else ', 2 and 4 deg from the alignments'}) into {out}")
-    res = engine.run(sc, arrs, out, settings, fmu_dir=args.dest, workers=args.workers,
-                     scheduler=args.scheduler, serial=args.serial, retries=args.retries,
-                     progress=not args.quiet, limit=args.limit)
+    try:
+        res = engine.run(sc, arrs, out, settings, fmu_dir=args.dest, workers=args.workers,
+                         scheduler=args.scheduler, serial=args.serial, retries=args.retries,
+                         progress=not args.quiet, limit=args.limit)
+    except KeyboardInterrupt:
+        raise KeyboardInterrupt(f"interrupted; the finished arrangements are kept in "
+                                f"{out / 'results.jsonl'} and the same command resumes there") from None
     rows = res["rows"]
     if not rows:
         raise RuntimeError(f"no arrangement finished ({len(res['failures'])} failed)")
@@ -174,6 +185,8 @@ def main(argv=None) -> int:
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--save", default=None, help="write the run's state (FMU states + master) here")
     p.add_argument("--resume", default=None, help="continue a run saved with --save")
+    p.add_argument("--save-every", type=int, default=None, metavar="N",
+                   help="with --save: also write the state every N cycles (a kill loses at most N)")
     p.set_defaults(func=_simulate)
     p = command("sweep", help="LOC range over ring-gap arrangements (seed 000 §4.4), on Dask")
     p.add_argument("scenario", help="scenario TOML file")
@@ -217,6 +230,9 @@ def main(argv=None) -> int:
     except (ValueError, RuntimeError, FileNotFoundError) as err:
         print(f"ringfmu: error: {err}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt as err:
+        print(f"ringfmu: {err or 'interrupted'}", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

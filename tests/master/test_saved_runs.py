@@ -65,3 +65,39 @@ def test_the_command_line_says_it_in_one_line(fmu_dir, tmp_path, capsys):
                  "--out", str(tmp_path / "out"), "--resume", str(bad)])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "bad.state is not a saved ringfmu run" in err[0]
+
+
+def test_save_every_keeps_the_run_on_the_way_and_results_come_before_the_state(fmu_dir, tmp_path):
+    path = tmp_path / "run.state"
+    order = []
+    cosim.run(_sc(DEFAULT, fmu_dir), fmu_dir=fmu_dir, cycles=3, progress=False, save=path,
+              save_every=1, on_result=lambda r: order.append(("result", path.exists() and
+                                                               _cycles(path))))
+    assert order == [("result", 2)]  # written after cycle 2, the results before the last save
+    assert _cycles(path) == 3
+
+
+def _cycles(path):
+    from ringfmu import datapickle
+
+    return datapickle.loads(path.read_bytes(), classes=(cosim.MasterState,))["master"].cycle
+
+
+@pytest.mark.slow
+def test_ctrl_c_is_one_line_and_keeps_the_run(fmu_dir, tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    state = tmp_path / "run.state"
+    proc = subprocess.Popen([sys.executable, "-m", "ringfmu.cli", "--dest", str(fmu_dir), "simulate",
+                             str(DEFAULT), "--cycles", "200", "--quiet", "--out", str(tmp_path / "out"),
+                             "--save", str(state)], stderr=subprocess.PIPE, stdout=subprocess.PIPE)
+    time.sleep(40)  # start-up and a few stepped cycles
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    lines = err.decode().strip().splitlines()
+    assert proc.returncode == 130 and len(lines) == 1, lines
+    assert "interrupted at cycle" in lines[0] and "Traceback" not in err.decode()
+    assert state.is_file() and _cycles(state) >= 0

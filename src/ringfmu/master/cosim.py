@@ -65,6 +65,10 @@ class MasterState:
 SAVE_FORMAT = 1
 
 
+class Interrupted(KeyboardInterrupt):
+    """Ctrl-C during a run; the message says what was kept."""
+
+
 class Master:
     """The units of a scenario, their coupling and the stepping rules."""
 
@@ -184,13 +188,17 @@ class Master:
 
 
 def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=None, resume=None,
-        trace_cycles=None, opener=None, driver=None, record=(), paths=None, record_whole=False):
+        trace_cycles=None, opener=None, driver=None, record=(), paths=None, record_whole=False,
+        save_every=None, on_result=None):
     """Step the scenario's units for ``cycles`` engine cycles.
 
     Parameters
     ----------
     save : path, optional
-        Write the run's state there at the end (``resume`` continues from it).
+        Write the run's state there at the end (``resume`` continues from it), every
+        ``save_every`` cycles on the way, and when the run is interrupted (Ctrl-C).
+    on_result : callable, optional
+        Called with the result before the state is saved (results are written first).
     resume : path, optional
         Continue a saved run of the same scenario up to ``cycles``.
     trace_cycles : int, optional
@@ -239,13 +247,27 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
                 bar.update(1)
                 bar.set_postfix(_progress(st, master.h * master.steps_per_cycle,
                                           scenario.report.get("loc", {})))
+                if save and save_every and st.cycle % save_every == 0 and st.step < n_steps:
+                    master.save(save)
         bar.close()
-        if save:
-            master.save(save)
-        for u in master.units:
-            u.fmu.terminate()
         result = _result(master)
         result["recording"] = master.recording()
+        try:
+            if on_result:
+                on_result(result)
+        finally:  # the state is kept even if writing the results failed
+            if save:
+                master.save(save)
+        for u in master.units:
+            u.fmu.terminate()
+    except KeyboardInterrupt:
+        if save:  # between two steps the state is whole: keep what was computed
+            master.save(save)
+            raise Interrupted(f"interrupted at cycle {master.state.cycle}, step "
+                              f"{master.state.step}; the run is saved in {save} (continue it "
+                              f"with --resume {save})") from None
+        raise Interrupted(f"interrupted at cycle {master.state.cycle}; nothing saved (--save F "
+                          f"keeps a run)") from None
     finally:
         master.close()
     return result
