@@ -15,6 +15,8 @@ resumed; the resumed run equals the uninterrupted one.
 from __future__ import annotations
 
 import hashlib
+import signal
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -67,6 +69,34 @@ SAVE_FORMAT = 1
 
 class Interrupted(KeyboardInterrupt):
     """Ctrl-C during a run; the message says what was kept."""
+
+
+class _BetweenSteps(KeyboardInterrupt):
+    pass
+
+
+class _CtrlC:
+    """While a run steps, the first Ctrl-C is noted and the run stops after the step it
+    interrupts (a KeyboardInterrupt raised inside an FMU's Python would fail that FMI
+    call instead); a second one interrupts at once.  Main thread only."""
+
+    def __init__(self):
+        self.pressed, self._old = False, None
+
+    def _note(self, signum, frame):
+        if self.pressed:
+            raise KeyboardInterrupt
+        self.pressed = True
+
+    def __enter__(self):
+        if threading.current_thread() is threading.main_thread():
+            self._old = signal.signal(signal.SIGINT, self._note)
+        return self
+
+    def __exit__(self, *exc):
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
+            self._old = None
 
 
 class Master:
@@ -219,7 +249,9 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
     cycles = scenario.cycles if cycles is None else cycles
     trace_cycles = (cycles if cycles <= 4 else 2) if trace_cycles is None else trace_cycles
     master = Master(scenario, fmu_dir, opener, driver, record, paths, record_whole)
+    ctrl_c = _CtrlC()
     try:
+        ctrl_c.__enter__()
         master.initialize()
         if resume:
             master.restore(resume)
@@ -235,6 +267,8 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
         bar = tqdm(total=cycles, initial=st.cycle, unit="cycle", disable=not progress,
                    desc=scenario.path.stem)
         while st.step < n_steps:
+            if ctrl_c.pressed:  # stopped between two steps, where the state is whole
+                raise _BetweenSteps
             done = st.cycle
             if (master.can_replay_cycle()
                     and st.step + master.steps_per_cycle <= max(first_traced, 0)):
@@ -260,15 +294,17 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
                 master.save(save)
         for u in master.units:
             u.fmu.terminate()
-    except KeyboardInterrupt:
-        if save:  # between two steps the state is whole: keep what was computed
+    except KeyboardInterrupt as err:
+        ctrl_c.__exit__()
+        if save and isinstance(err, _BetweenSteps):  # the state is whole: keep it
             master.save(save)
             raise Interrupted(f"interrupted at cycle {master.state.cycle}, step "
                               f"{master.state.step}; the run is saved in {save} (continue it "
                               f"with --resume {save})") from None
-        raise Interrupted(f"interrupted at cycle {master.state.cycle}; nothing saved (--save F "
-                          f"keeps a run)") from None
+        raise Interrupted(f"interrupted at cycle {master.state.cycle}; nothing saved ("
+                          + ("--save F keeps a run)" if not save else "stopped inside a step)")) from None
     finally:
+        ctrl_c.__exit__()
         master.close()
     return result
 
