@@ -203,3 +203,25 @@ def test_a_sweep_folder_refuses_another_scenario_content(tmp_path):
     Store(tmp_path / "sweep", {"scenario": "x.toml", "digest": {"scenario": "1"}})
     with pytest.raises(ValueError, match="holds a sweep of x.toml with other scenario contents"):
         Store(tmp_path / "sweep", {"scenario": "x.toml", "digest": {"scenario": "2"}})
+
+
+@pytest.mark.slow
+def test_ctrl_c_during_a_dask_sweep_is_one_line(tmp_path):
+    import signal
+    import subprocess
+    import sys
+
+    out = tmp_path / "sweep"
+    proc = subprocess.Popen([sys.executable, "-m", "ringfmu.cli", "sweep", str(DEFAULT), "--grid", "10",
+                             "--no-refine", "--step", "8", "--cycles", "1", "--out", str(out), "--quiet"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    deadline = time.time() + 600
+    while time.time() < deadline and not ((out / "results.jsonl").is_file()
+                                          and (out / "results.jsonl").read_text().count("\n") >= 2):
+        time.sleep(0.5)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=300)
+    lines = err.decode().strip().splitlines()
+    assert proc.returncode == 130 and lines == [
+        f"ringfmu: interrupted; the finished arrangements are kept in {out / 'results.jsonl'} and "
+        f"the same command resumes there"], lines
