@@ -29,7 +29,9 @@ def main():
     ap.add_argument("--step", type=float, default=None, help="communication step [deg]")
     args = ap.parse_args()
     sc = scenario.load_built(DEFAULT, "fmus")
-    settings = stages.Settings(step_deg=args.step or sc.step_deg)
+    step = args.step or sc.step_deg  # the land steps at its default or at the step, as the CLI does
+    settings = stages.Settings(step_deg=step,
+                               transport_step_deg=max(stages.Settings.transport_step_deg, step))
     full = arrangements.grid(0.0, 10.0)
     plain = len(arrangements.grid(0.0, 10.0, near=()))
     # spread over the grid, including points near alignment
