@@ -92,12 +92,15 @@ def test_ctrl_c_is_one_line_and_keeps_the_run(fmu_dir, tmp_path):
 
     state = tmp_path / "run.state"
     proc = subprocess.Popen([sys.executable, "-m", "ringfmu.cli", "--dest", str(fmu_dir), "simulate",
-                             str(DEFAULT), "--cycles", "200", "--quiet", "--out", str(tmp_path / "out"),
-                             "--save", str(state)], stderr=subprocess.PIPE, stdout=subprocess.PIPE)
-    time.sleep(40)  # start-up and a few stepped cycles
+                             str(DEFAULT), "--cycles", "100000", "--quiet", "--out", str(tmp_path / "out"),
+                             "--save", str(state), "--save-every", "1"],
+                            stderr=subprocess.PIPE, stdout=subprocess.PIPE)
+    deadline = time.time() + 600
+    while time.time() < deadline and not state.is_file():  # the first cycle is done
+        time.sleep(0.5)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     lines = err.decode().strip().splitlines()
     assert proc.returncode == 130 and len(lines) == 1, lines
     assert "interrupted at cycle" in lines[0] and "Traceback" not in err.decode()
-    assert state.is_file() and _cycles(state) >= 0
+    assert _cycles(state) >= 1
