@@ -18,8 +18,8 @@ import math
 import tomllib
 from pathlib import Path
 
-from fmpy import read_model_description
-
+from ..master import ssp
+from ..master.execution import fmu_paths
 from ..master.ordering import coupling_order
 from ..master.scenario import Scenario
 from . import derive, description, wiring
@@ -45,16 +45,17 @@ def read_toml(path) -> dict:
 
 def interfaces(units, fmu_dir, given=None) -> dict:
     """{unit: ({variable name: fmpy ModelVariable}, its display units)}, from the FMUs'
-    modelDescription.xml (``given[unit]``, else ``fmu_dir/<unit>.fmu``)."""
+    modelDescription.xml (where ``cosim.fmu_paths`` finds them)."""
+    try:
+        paths = fmu_paths(fmu_dir, units, given)
+    except FileNotFoundError as err:
+        raise ScenarioError(str(err)) from None
     out = {}
-    for unit in units:
-        fmu = Path(given[unit]) if unit in (given or {}) else Path(fmu_dir) / f"{unit}.fmu"
-        if not fmu.is_file():
-            raise ScenarioError(f"{fmu}: no such FMU; build the units first (ringfmu build)")
-        md = read_model_description(str(fmu), validate=False)
-        displays = {u.name: {u.name: (1.0, 0.0), **{d.name: (d.factor, d.offset) for d in u.displayUnits}}
-                    for u in md.unitDefinitions}
-        out[unit] = ({v.name: v for v in md.modelVariables}, displays)
+    for unit, fmu in paths.items():
+        variables, definitions = ssp.interface(fmu)
+        displays = {name: {name: (1.0, 0.0), **{d.name: (d.factor, d.offset) for d in u.displayUnits}}
+                    for name, u in definitions.items()}
+        out[unit] = (variables, displays)
     return out
 
 
