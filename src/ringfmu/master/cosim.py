@@ -130,6 +130,7 @@ class Master:
         self.replay = PeriodicReplay(self, scenario.replay, scenario.periodic_tol,
                                      scenario.check_every)
         self.state = MasterState()
+        self._digest = None
 
     @property
     def state(self) -> MasterState:
@@ -175,10 +176,13 @@ class Master:
 
     # --- save and resume ---------------------------------------------------------------
     def digest(self) -> dict:
-        """What a saved run belongs to: the scenario's contents and every FMU's bytes."""
-        return {"scenario": self.sc.digest, "step_deg": self.sc.step_deg,
-                "fmus": {u: hashlib.sha256(Path(p).read_bytes()).hexdigest()
-                         for u, p in sorted(self.paths.items())}}
+        """What a saved run belongs to: the scenario's contents and every FMU's bytes
+        (hashed once per run: ``--save-every`` saves each cycle)."""
+        if self._digest is None:
+            self._digest = {"scenario": self.sc.digest, "step_deg": self.sc.step_deg,
+                            "fmus": {u: hashlib.sha256(Path(p).read_bytes()).hexdigest()
+                                     for u, p in sorted(self.paths.items())}}
+        return self._digest
 
     def save(self, path):
         """The run's state, written whole (a temporary file renamed into place)."""
