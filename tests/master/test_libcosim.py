@@ -63,3 +63,37 @@ def test_libcosim_runs_the_engine_system_ssp_and_agrees_with_our_master(fmu_dir,
     e0 = 0.5 * sc.start_values["Crankshaft"]["inertia"] * sc.start_values["Crankshaft"]["omega_ref"] ** 2
     assert end["Crankshaft.E_kin@end"] - e0 == pytest.approx(work, abs=1e-9 * e0)
     assert end["Crankshaft.W_fric@end"] > 0.0  # the ring friction brakes the crank
+
+
+_STEP_ONCE = """
+import sys
+from libcosimpy.CosimExecution import CosimExecution
+from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+log_output_level(CosimLogLevel.ERROR)
+print("stepped", CosimExecution.from_ssp_file(ssp_path=sys.argv[1], step_size=100000).step(), flush=True)
+"""
+
+
+@pytest.mark.parametrize("mode", ["wiebe", "trace"])
+def test_a_string_parameter_without_a_connector_reaches_the_unit(fmu_dir, tmp_path, mode):
+    """String variables are no SSD connectors (OMSimulator refuses them); libcosim still
+    applies their values from the parameter set: EngineCycle in mode 'trace' without a
+    trace file refuses to start with its message (libcosim then aborts, in a child
+    process here), in mode 'wiebe' it steps."""
+    import subprocess
+    import sys
+    from dataclasses import replace
+
+    sc = scenario.load(ENGINE.with_name("isuzu_4jj1_2000rpm.toml"), fmu_dir)
+    sc = sc.subsystem(["CrankKinematics", "EngineCycle"], step_deg=2.0)
+    starts = {u: dict(v) for u, v in sc.start_values.items()}
+    starts["EngineCycle"]["mode"] = mode
+    sc = replace(sc, start_values=starts)
+    path = ssp.write_ssp(tmp_path / "cycle.ssp", {u: fmu_dir / f"{u}.fmu" for u in sc.units},
+                         sc.connections, [sc])
+    zipfile.ZipFile(path).extractall(tmp_path / "cycle")
+    run = subprocess.run([sys.executable, "-c", _STEP_ONCE, str(tmp_path / "cycle")],
+                         capture_output=True, text=True, timeout=300)
+    refused = "trace_file = '' is empty" in run.stdout + run.stderr
+    assert refused is (mode == "trace")
+    assert ("stepped True" in run.stdout) is (mode == "wiebe")

@@ -1,4 +1,5 @@
 """RingPack.ssp: a valid SSP 1.0 system that fmpy reads with every unit and connection."""
+import math
 import zipfile
 
 import pytest
@@ -72,3 +73,24 @@ def test_the_master_reads_back_what_the_ssp_declares(fmu_dir, tmp_path):
                                          if c[0] in sc.units and c[2] in sc.units}
         assert back.start_values == sc.start_values
         assert back.start_values["CrankKinematics"]["omega"] == pytest.approx(sc.speed)
+
+
+def test_omsimulator_reads_the_system_type_and_no_string_connector(fmu_dir, tmp_path):
+    """OMSimulator takes the system type from its vendor annotation (a fixed-step master
+    at the scenario's step) and refuses String connectors; the String parameters still
+    reach every tool through the parameter sets."""
+    sc = scenario.load(SCENARIOS / "isuzu_4jj1_2000rpm.toml", fmu_dir)
+    fmus = {u: fmu_dir / f"{u}.fmu" for u in sc.units}
+    path = ssp.write_ssp(tmp_path / "RingPack.ssp", fmus, sc.connections, [sc])
+    assert ssp.validate(path) == []
+    with zipfile.ZipFile(path) as z:
+        ssd = etree.fromstring(z.read("SystemStructure.ssd"))
+    ns = {"ssd": ssp.SSD, "ssc": ssp.SSC, "oms": ssp.OMS}
+    master = ssd.find("ssd:System/ssd:Annotations/ssc:Annotation[@type='org.openmodelica']/"
+                      "oms:Annotations/oms:SimulationInformation/oms:FixedStepMaster", ns)
+    assert master.get("description") == "oms-ma"
+    assert float(master.get("stepSize")) == pytest.approx(math.radians(sc.step_deg) / sc.speed)
+    assert ssd.findall(".//ssd:Connector/ssc:String", ns) == []
+    strings = {k: v for u in sc.units for k, v in ssp.read(path)[2][u].items() if isinstance(v, str)}
+    assert strings and strings == {k: v for u in sc.units for k, v in sc.start_values.get(u, {}).items()
+                                   if isinstance(v, str)}

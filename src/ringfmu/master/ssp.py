@@ -11,6 +11,7 @@ fmpy ships.
 """
 from __future__ import annotations
 
+import math
 import os
 import zipfile
 from pathlib import Path
@@ -21,6 +22,8 @@ from lxml import etree
 SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 SSV = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
+#: OMSimulator's vendor namespace; its importer matches the prefix "oms:" literally
+OMS = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
 _KINDS = ("parameter", "input", "output")
 _BASE = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
 _PARSE = {"Real": float, "Integer": int, "Boolean": lambda raw: raw == "true", "String": str}
@@ -77,12 +80,30 @@ def parameter_set(fmu, values: dict, name: str) -> bytes:
     return etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
 
 
+def _omsimulator_annotation(system, step: float):
+    """OMSimulator takes a system's type from its vendor annotation and refuses a system
+    without one ("[NewSystem] internal error"): a fixed-step co-simulation master
+    ("oms-ma", its weakly coupled system) at the scenario's step.  Other tools skip
+    annotations of a type they do not know (SSP 1.0 §5.3)."""
+    notes = etree.SubElement(system, f"{{{SSD}}}Annotations")
+    note = etree.SubElement(notes, f"{{{SSC}}}Annotation", type="org.openmodelica")
+    info = etree.SubElement(etree.SubElement(note, f"{{{OMS}}}Annotations"),
+                            f"{{{OMS}}}SimulationInformation")
+    etree.SubElement(info, f"{{{OMS}}}FixedStepMaster", description="oms-ma", stepSize=repr(step),
+                     absoluteTolerance="0.0001", relativeTolerance="0.0001")
+
+
 def system_description(fmu_paths: dict, connections, parameter_sets: dict, stop_time: float,
-                       name="RingPack"):
+                       name="RingPack", step: float | None = None):
     """SystemStructure.ssd (bytes) for the units (name -> FMU, in order), their connections
-    and .ssv files."""
-    root = etree.Element(f"{{{SSD}}}SystemStructureDescription", nsmap={"ssd": SSD, "ssc": SSC},
-                         version="1.0", name=name)
+    and .ssv files; ``step`` [s] the communication step a tool should use (default: a
+    thousandth of the stop time).
+
+    String variables are no connectors: OMSimulator refuses String connectors, SSP 1.0
+    needs none for a parameter a set gives (the .ssv binds by name), and no String is
+    ever connected."""
+    root = etree.Element(f"{{{SSD}}}SystemStructureDescription",
+                         nsmap={"ssd": SSD, "ssc": SSC, "oms": OMS}, version="1.0", name=name)
     system = etree.SubElement(root, f"{{{SSD}}}System", name=name)
     elements = etree.SubElement(system, f"{{{SSD}}}Elements")
     used = {}
@@ -92,7 +113,7 @@ def system_description(fmu_paths: dict, connections, parameter_sets: dict, stop_
         comp = etree.SubElement(elements, f"{{{SSD}}}Component", name=unit,
                                 type="application/x-fmu-sharedlibrary", source=f"resources/{unit}.fmu")
         conns = etree.SubElement(comp, f"{{{SSD}}}Connectors")
-        for var in spec.values():
+        for var in (v for v in spec.values() if v.type != "String"):
             c = etree.SubElement(conns, f"{{{SSD}}}Connector", name=var.name, kind=var.causality)
             _typed(c, SSC, var)
             if var.type == "Real" and var.unit in definitions:
@@ -105,6 +126,7 @@ def system_description(fmu_paths: dict, connections, parameter_sets: dict, stop_
         if src in units and dst in units:
             etree.SubElement(links, f"{{{SSD}}}Connection", startElement=src, startConnector=out,
                              endElement=dst, endConnector=inp)
+    _omsimulator_annotation(system, step if step is not None else stop_time / 1000.0)
     _units(root, f"{{{SSD}}}Units", used)
     etree.SubElement(root, f"{{{SSD}}}DefaultExperiment", startTime="0.0", stopTime=repr(stop_time))
     return etree.tostring(root, xml_declaration=True, encoding="UTF-8", pretty_print=True)
@@ -136,7 +158,8 @@ def write_ssp(path, fmu_paths: dict, connections, scenarios=(), stop_time=0.12, 
             ref = f"resources/{sc.path.stem}/{unit}.ssv"
             files[ref] = parameter_set(fmu_paths[unit], values, sc.path.stem)
             bound[unit] = ref
-        ssd = system_description(fmu_paths, connections, bound, stop_time, name=name)
+        ssd = system_description(fmu_paths, connections, bound, stop_time, name=name,
+                                 step=math.radians(sc.step_deg) / sc.speed)
         ssds[f"{sc.path.stem}.ssd"] = ssd
         if k == 0:
             ssds["SystemStructure.ssd"] = ssd
