@@ -78,13 +78,14 @@ def test_every_species_is_conserved_over_cycles():
 
 
 def test_dry_region_rate_rises_with_ring_rotation():
-    """Seed 000 Fig. 19: a turning vortex leaves oil in more places."""
+    """Seed 000 Fig. 19: a turning vortex leaves oil in more places, the more the faster
+    it turns (0 to 144 deg per cycle)."""
     liner = lv.make_liner(0.1049, 0.018, 470.0, 390.0, math.pi * 0.0954, n_z=60, n_phi=36)
     fresh = np.array([0.1, 0.9]) * 850.0
     dry = []
-    for speed in (0.0, 0.05):  # 0 and 36 deg per cycle
+    for speed in (0.0, 0.05, 0.1, 0.2):  # deg per step: 0 to 144 deg per cycle
         state = lv.initial_vapor_state(liner, 2)
         for n in range(4):
             state = _run_cycle(state, liner, [C16, C28], fresh, ring_speed_deg=speed, phi0=720.0 * speed * n)
         dry.append(state.evap_dry.sum())
-    assert dry[1] > 1.1 * dry[0]
+    assert np.all(np.diff(dry) > 0.0) and dry[-1] > 1.1 * dry[0]

@@ -13,8 +13,14 @@ Per species i and unit area, seed 000 Eq. 22, mdot_i = g_i eps_i, with
   p_s,i = 133.3 10^(A_i - B_i / (C_i + T_int)) [Pa], T_int = the local liner temperature.
 
 Species data come from the `chemicals` library (molar mass, formula, critical point and
-acentric factor); the Antoine coefficients are fitted to its Lee-Kesler vapour pressure
-over 350-700 K, diffusion volumes from the formula with Fuller's atomic increments
+acentric factor).  The Antoine coefficients are tabulated ones, as seed 000 takes its
+from a handbook (its ref. 34): Landolt-Boernstein's fits to measured vapour pressures
+(Dykyj, Svoboda, Wilhoit, Frenkel & Hall, Landolt-Boernstein IV/20, the table chemicals
+ships), else Poling, Prausnitz & O'Connell (The Properties of Gases and Liquids, 5th ed.,
+App. A); only a species in neither is fitted to the Lee-Kesler vapour pressure over
+350-700 K.  The tables' ranges start at 400-500 K for C22-C36; a liner at 390-450 K
+uses them extrapolated, where the Lee-Kesler estimate differs by up to a factor 2.5
+(C36 at 400 K).  Diffusion volumes from the formula with Fuller's atomic increments
 (C 15.9, H 2.31; air 19.7; Fuller, Schettler & Giddings 1966).
 """
 from __future__ import annotations
@@ -62,7 +68,7 @@ def species_from_library(name: str) -> Species:
     """Species data from `chemicals`; raises ValueError for a name it does not know.
 
     Cached: the library's tables do not change within a process."""
-    from chemicals import acentric, critical, identifiers, phase_change, vapor_pressure
+    from chemicals import identifiers, phase_change
     from chemicals.elements import simple_formula_parser
 
     try:
@@ -75,20 +81,46 @@ def species_from_library(name: str) -> Species:
     if not (Tb and lo <= Tb <= hi):
         raise ValueError(f"species {name!r} boils at {Tb or float('nan'):g} K at 1 atm: it is no "
                          f"oil pseudo-species; valid normal boiling points [{lo:g}, {hi:g}] K")
+    A, B, C = _tabulated_antoine(cas) or _lee_kesler_antoine(name, cas, Tb)
+    atoms = simple_formula_parser(meta.formula)
+    v = sum(_FULLER[el] * n for el, n in atoms.items())
+    return Species(name, float(meta.MW), float(A), float(B), float(C), float(v))
+
+
+_MMHG = math.log10(133.3)  # Eq. 24's pressure unit, in log10 Pa
+
+
+def _tabulated_antoine(cas):
+    """(A, B, C) of Eq. 24 (log10 mmHg, T in K) from Landolt-Boernstein's table (ln Pa),
+    else Poling's (log10 Pa); None if neither lists the species."""
+    from chemicals import vapor_pressure
+
+    vapor_pressure.load_vapor_pressure_dfs()
+    if cas in vapor_pressure.Psat_data_Landolt_Antoine.index:
+        r = vapor_pressure.Psat_data_Landolt_Antoine.loc[cas]
+        return r.A / math.log(10.0) - _MMHG, r.B / math.log(10.0), r.C
+    if cas in vapor_pressure.Psat_data_AntoinePoling.index:
+        r = vapor_pressure.Psat_data_AntoinePoling.loc[cas]
+        return r.A - _MMHG, r.B, r.C
+    return None
+
+
+def _lee_kesler_antoine(name, cas, Tb):
+    """(A, B, C) of Eq. 24 fitted to the Lee-Kesler vapour pressure over 350-700 K."""
+    from chemicals import acentric, critical, vapor_pressure
+
     Tc, Pc, omega = critical.Tc(cas), critical.Pc(cas), acentric.omega(cas)
     if not (Tc and Pc and omega):
         raise ValueError(f"species {name!r}: the chemicals library has no critical data")
-    T = np.linspace(350.0, min(700.0, 0.95 * Tc), 40)
-    log_p = np.log10(np.array([vapor_pressure.Lee_Kesler(t, Tc, Pc, omega) for t in T]) / 133.3)
-    (A, B, C), _ = curve_fit(lambda t, a, b, c: a - b / (c + t), T, log_p, p0=(7.0, 2500.0, -80.0),
-                             maxfev=20000)
     if not 0.5 < vapor_pressure.Lee_Kesler(Tb, Tc, Pc, omega) / 101325.0 < 2.0:
         raise ValueError(f"species {name!r}: the library's critical data and acentric factor "
                          f"(omega = {omega:g}) miss its normal boiling point {Tb:g} K by more "
                          f"than a factor 2; choose another species")
-    atoms = simple_formula_parser(meta.formula)
-    v = sum(_FULLER[el] * n for el, n in atoms.items())
-    return Species(name, float(meta.MW), float(A), float(B), float(C), float(v))
+    T = np.linspace(350.0, min(700.0, 0.95 * Tc), 40)
+    log_p = np.log10(np.array([vapor_pressure.Lee_Kesler(t, Tc, Pc, omega) for t in T]) / 133.3)
+    (A, B, C), _ = curve_fit(lambda t, a, b, c: a - b / (c + t), T, log_p, p0=(7.0, 2500.0, -80.0),
+                             maxfev=20000)
+    return A, B, C
 
 
 def air_properties(T, p):
