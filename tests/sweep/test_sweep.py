@@ -231,8 +231,9 @@ def test_ctrl_c_during_a_dask_sweep_is_one_line(tmp_path):
                                           and (out / "results.jsonl").read_text().count("\n") >= 2):
         time.sleep(0.5)
     proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=300)
+    stdout, err = proc.communicate(timeout=300)
     lines = err.decode().strip().splitlines()
+    # what the sweep printed goes with a failure (a run that ended before the signal, say)
     assert proc.returncode == 130 and lines == [
         f"ringfmu: interrupted; the finished arrangements are kept in {out / 'results.jsonl'} and "
-        f"the same command resumes there"], lines
+        f"the same command resumes there"], (proc.returncode, lines, stdout.decode()[-3000:])
