@@ -66,10 +66,15 @@ def test_twist_under_a_pure_moment_follows_the_torsional_stiffness_of_eq_8():
     D, d = RING.bore, RING.bore - 2 * w
     K = E * h**3 * math.log(D / d) / (3 * (D + d))
     assert RING.torsional_stiffness == pytest.approx(K, rel=1e-14)
-    # a free ring with the groove pressure behind it: upper-flank moment dp w^2 / 12
+    # a free ring with the groove pressure behind it: upper-flank moment dp w^2 / 12,
+    # against it the face's gas pressure falling by dp over the height, dp h^2 / 12
     dp = 2e5
     theta, limited = ra.twist(RING, loads(p_above=1e5 + dp, p_below=1e5, p_behind=1e5), 0.0)
-    assert theta == pytest.approx(dp * w * w / 12 / K, rel=1e-12) and not limited
+    assert theta == pytest.approx(dp * (w * w - h * h) / 12 / K, rel=1e-12) and not limited
+    # the face alone (a square section has the two moments equal): no twist
+    square = ra.RingSection(**{**RING.__dict__, "height": w})
+    assert ra.twist(square, loads(p_above=1e5 + dp, p_below=1e5, p_behind=1e5), 0.0)[0] == \
+        pytest.approx(0.0, abs=1e-15)
     assert 0.5 < math.degrees(theta) * 60 < 30  # arc-minutes, as seed 002 Fig. 30
     # seated, the flank contact reacts up to R w / 2 of it
     theta_seated, _ = ra.twist(RING, loads(p_above=1e5 + dp), reaction=1e4)

@@ -26,7 +26,10 @@ inelastic.
 
 Twist about the centroid (seed 002 Eq. 7, seed 004 Eq. 13), positive when the inner
 edge turns up: moments of the flank gas distributions, +(p_above - p_behind) w^2/12
-and -(p_below - p_behind) w^2/12, of friction at the face, +F_fric w/2, and of the
+and -(p_below - p_behind) w^2/12, of the face's gas pressure falling from p_above at its
+upper edge to p_below at its lower one, -(p_above - p_below) h^2/12 (it pushes the
+upper part of the face in harder; what the film carries is counted above it, in the
+radial load), of friction at the face, +F_fric w/2, and of the
 radial face load acting a distance e below the centroid, +F_radial e (e where the film
 and the asperities press: the barrel minimum shifted by the lubrication's load centre,
 seed 002 Eq. 7's F_h (x_S - x_Fh) + W_A (x_S - x_WA)); on a seated ring
@@ -172,9 +175,10 @@ def twist(ring: RingSection, loads: Loads, reaction: float):
     reaction : float
         Magnitude of the groove reaction of a seated ring, 0 when free [N/m].
     """
-    w = ring.width
+    w, h = ring.width, ring.height
     moment = ((loads.p_above - loads.p_behind) * w * w / 12.0
               - (loads.p_below - loads.p_behind) * w * w / 12.0
+              - (loads.p_above - loads.p_below) * h * h / 12.0
               + loads.friction * w / 2.0
               + radial_load(ring, loads) * (ring.face_offset + loads.load_shift))
     excess = math.copysign(max(abs(moment) - abs(reaction) * w / 2.0, 0.0), moment)
