@@ -84,7 +84,7 @@ def _cycles(path):
 
 
 @pytest.mark.slow
-def test_ctrl_c_is_one_line_and_keeps_the_run(fmu_dir, tmp_path):
+def test_ctrl_c_is_one_line_and_keeps_the_run(fmu_dir, tmp_path, terminal_sigint):
     import signal
     import subprocess
     import sys
@@ -94,7 +94,7 @@ def test_ctrl_c_is_one_line_and_keeps_the_run(fmu_dir, tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "ringfmu.cli", "--dest", str(fmu_dir), "simulate",
                              str(DEFAULT), "--cycles", "100000", "--quiet", "--out", str(tmp_path / "out"),
                              "--save", str(state), "--save-every", "1"],
-                            stderr=subprocess.PIPE, stdout=subprocess.PIPE)
+                            stderr=subprocess.PIPE, stdout=subprocess.PIPE, preexec_fn=terminal_sigint)
     deadline = time.time() + 600
     while time.time() < deadline and not state.is_file():  # the first cycle is done
         time.sleep(0.5)

@@ -217,7 +217,7 @@ def test_a_sweep_folder_refuses_another_scenario_content(tmp_path):
 
 
 @pytest.mark.slow
-def test_ctrl_c_during_a_dask_sweep_is_one_line(tmp_path):
+def test_ctrl_c_during_a_dask_sweep_is_one_line(tmp_path, terminal_sigint):
     import signal
     import subprocess
     import sys
@@ -225,7 +225,7 @@ def test_ctrl_c_during_a_dask_sweep_is_one_line(tmp_path):
     out = tmp_path / "sweep"
     proc = subprocess.Popen([sys.executable, "-m", "ringfmu.cli", "sweep", str(DEFAULT), "--grid", "10",
                              "--no-refine", "--step", "8", "--max-cycles", "3", "--out", str(out), "--quiet"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, preexec_fn=terminal_sigint)
     deadline = time.time() + 600
     while time.time() < deadline and not ((out / "results.jsonl").is_file()
                                           and (out / "results.jsonl").read_text().count("\n") >= 2):
