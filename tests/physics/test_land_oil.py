@@ -48,12 +48,15 @@ def test_uniform_gas_flow_moves_a_uniform_film_with_the_couette_poiseuille_flux(
     h[:, 10:20] = 2 * h0
     state = land_oil.FilmState(h=h, initial=h.sum() * LAND.dx * LAND.dy)
     flux = land_oil.shear_factor(h, H_c[:, None], MU_G / MU_O) * qx
-    dt = 0.2 * LAND.dx * h0 / flux.max()
+    # over a step short against the pulse's crossing of a cell (the scheme's stages see
+    # the film move by dt/crossing; second order, so the rates are the initial ones
+    # within a small multiple of it)
+    dt = 2e-3 * LAND.dx * h0 / flux.max()
     new = land_oil.step(LAND, state, _uniform_drive(qx=qx), dt)
     outflow = (h0 * 2 - new.h[:, 19]) * LAND.dx / dt  # the pulse's leading cell empties
     inflow = (new.h[:, 20] - h0) * LAND.dx / dt
-    np.testing.assert_allclose(inflow, flux[:, 19] - flux[:, 20], rtol=1e-6)
-    np.testing.assert_allclose(outflow, flux[:, 19] - flux[:, 18], rtol=1e-6, atol=1e-20)
+    np.testing.assert_allclose(inflow, flux[:, 19] - flux[:, 20], rtol=1e-2)
+    np.testing.assert_allclose(outflow, flux[:, 19] - flux[:, 18], atol=1e-2 * flux.max())
 
 
 def test_inertia_alone_releases_the_analytic_h3_flux_into_an_open_groove():
@@ -203,5 +206,5 @@ def test_inertia_throws_oil_through_the_lower_gaps_open_width_only():
         new = land_oil.step(LAND, land_oil.initial_state(LAND, h0), drive, dt)
         analytic = -a_p * h0 ** 3 / (3 * NU_O) * width
         assert new.released_gap / dt == pytest.approx(analytic, rel=1e-9)
-        assert new.released_groove == 0.0
-        assert land_oil.balance(LAND, new) == pytest.approx(0.0, abs=1e-24)
+        assert abs(new.released_groove) <= 1e-12 * new.released_gap  # round-off
+        assert land_oil.balance(LAND, new) == pytest.approx(0.0, abs=1e-13 * new.initial)  # round-off

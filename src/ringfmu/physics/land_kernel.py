@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, vectorize
 
-OK, FLOODED = 0, 1
+OK, FLOODED, STIFF = 0, 1, 2
 
 
 #: film share of the gas channel up to which Eq. 15 holds; a thicker film (the channel
@@ -34,13 +34,181 @@ def shear_factor(h, H, mu_ratio):
 
 
 @njit(cache=True, nogil=True)
+def _shear_slope(h, inv_H, mu_ratio):
+    """d(shear factor)/dh [1/m]: d/dbeta of Eq. 15 is 6 (mu_g/mu_o) beta (1 + beta) /
+    (1 - beta)^4; zero where the factor is held (beta > BETA_CAP)."""
+    b = h * inv_H
+    if b >= BETA_CAP:
+        return 0.0
+    d = 1.0 - b
+    return 6.0 * mu_ratio * b * (1.0 + b) / (d * d * d * d) * inv_H
+
+
+@njit(cache=True, nogil=True)
+def _fastest(h, qx, qy, H_c, H_f, mu_ratio, inertia, in_cols, flank, dx, dy, upper):
+    """The largest over the cells of sum(d outflow / dh) / area [1/s]: how fast a change
+    of a cell's film changes what leaves it, through the faces it is donor of (gathered
+    per cell, so that the loops vectorize; ``upper`` (nx,) is scratch: the upper flank's
+    outflow, through the gap only)."""
+    ny, nx = h.shape
+    upper[:] = 0.0
+    for k in range(in_cols.shape[0]):
+        upper[in_cols[k]] = max(-qy[0, in_cols[k]], 0.0)
+    down = 3.0 * abs(inertia) * dx  # each cell lifts through one y face: below if > 0
+    fastest = 0.0
+    for j in range(ny):
+        # one slope per cell, at the row's shallowest depth: the slope grows as the depth
+        # shrinks, so it bounds those of the cell's faces (at BETA_CAP at most, where it
+        # is largest)
+        inv = 1.0 / min(H_c[j], H_f[j], H_f[j + 1])
+        for i in range(nx):
+            hc = min(h[j, i], BETA_CAP * 0.999999 / inv)
+            right = qx[j, i + 1] if i < nx - 1 else qx[j, 0]
+            out_up = max(-qy[j, i], 0.0) if j > 0 else upper[i]
+            out = ((max(-qx[j, i], 0.0) + max(right, 0.0)) * dy
+                   + (out_up + max(qy[j + 1, i], 0.0)) * dx)
+            s = _shear_slope(hc, inv, mu_ratio) * out
+            if inertia > 0:
+                s += down * h[j, i] * h[j, i] * (flank[i] if j == ny - 1 else 1.0)
+            elif j > 0:
+                s += down * h[j, i] * h[j, i]
+            fastest = max(fastest, s)
+    return fastest / (dx * dy)
+
+
+@njit(cache=True, nogil=True)
+def _fluxes(h, qx, qy, H_c, H_f, mu_ratio, inertia, in_cols, out_cols, out_open, flank, dx, dy,
+            Fx, Fy, gap_part, speed):
+    """The face fluxes of the film h [m^3/s], into Fx (ny, nx), Fy (ny + 1, nx) and the
+    lower gap's part of the lowest faces gap_part; returns :func:`_fastest`."""
+    ny, nx = h.shape
+    for j in range(ny):
+        # x faces: face i between cells i-1 and i (periodic); the donor is upstream
+        inv = 1.0 / H_c[j]
+        q = qx[j, 0]
+        Fx[j, 0] = _shear(h[j, nx - 1] if q > 0 else h[j, 0], inv, mu_ratio) * q * dy
+        for i in range(1, nx):  # (the periodic column peeled off: the loop vectorizes)
+            q = qx[j, i]
+            Fx[j, i] = _shear(h[j, i - 1] if q > 0 else h[j, i], inv, mu_ratio) * q * dy
+        # y face above row j: the upper flank (j = 0) takes oil only through the gap
+        # with reverse gas flow; inside, gas shear and inertia from the upstream row
+        if j == 0:
+            for i in range(nx):
+                Fy[0, i] = 0.0
+            for k in range(in_cols.shape[0]):
+                c = in_cols[k]
+                if qy[0, c] < 0:
+                    Fy[0, c] = _shear(h[0, c], 1.0 / H_f[0], mu_ratio) * qy[0, c] * dx
+        else:
+            inv = 1.0 / H_f[j]
+            for i in range(nx):
+                q = qy[j, i]
+                donor = h[j - 1, i] if q > 0 else h[j, i]
+                lifted = h[j - 1, i] if inertia > 0 else h[j, i]
+                Fy[j, i] = (_shear(donor, inv, mu_ratio) * q * dx
+                            + inertia * lifted * lifted * lifted * dx)
+    # lower flank: gas into the groove / the gap, inertia at the gap and the open flank
+    inv = 1.0 / H_f[ny]
+    for i in range(nx):
+        hb = h[ny - 1, i]
+        q = qy[ny, i]
+        gas = _shear(hb, inv, mu_ratio) * q * dx if q > 0 else 0.0
+        thrown = flank[i] * inertia * hb * hb * hb * dx if inertia > 0 else 0.0
+        Fy[ny, i] = gas + thrown
+    # what of it passes the lower gap: the gas there (the gap's jet carries the
+    # column's gas), and the oil thrown through the gap's open width
+    for k in range(out_cols.shape[0]):
+        c = out_cols[k]
+        hb = h[ny - 1, c]
+        gas = _shear(hb, inv, mu_ratio) * qy[ny, c] * dx if qy[ny, c] > 0 else 0.0
+        thrown = out_open[k] * inertia * hb * hb * hb * dx if inertia > 0 else 0.0
+        gap_part[k] = gas + thrown
+    return _fastest(h, qx, qy, H_c, H_f, mu_ratio, inertia, in_cols, flank, dx, dy, speed)
+
+
+@njit(cache=True, nogil=True)
+def _update(h, sub, H_c, supply, sup_cols, sup_share, supply_even, out_cols, dx, dy, Fx, Fy,
+            gap_part, scale):
+    """One forward-Euler step of sub [s] on h with the fluxes of :func:`_fluxes`, in
+    place: the supply onto the top row, each cell's outflow capped at its content (h >= 0,
+    mass conserved exactly), the update and the spill of full channels.  Returns (loc,
+    gap, groove) volumes [m^3] and the first full cell (row-major, -1: none)."""
+    ny, nx = h.shape
+    area = dx * dy
+    dt_area = sub / area
+    for k in range(sup_cols.shape[0]):
+        h[0, sup_cols[k]] += supply * sup_share[k] * dt_area
+    if supply_even > 0.0:
+        even = supply_even * dt_area / nx
+        for i in range(nx):
+            h[0, i] += even
+    for j in range(ny):
+        for i in range(nx):
+            right = Fx[j, i + 1] if i < nx - 1 else Fx[j, 0]
+            out = (max(-Fx[j, i], 0.0) + max(right, 0.0)
+                   + max(-Fy[j, i], 0.0) + max(Fy[j + 1, i], 0.0)) * sub
+            content = h[j, i] * area
+            scale[j, i] = content / max(out, 1e-300) if out > content else 1.0
+    # the capped fluxes (in place) and the update, row by row (each row's lower face
+    # scaled first)
+    top = bottom = 0.0
+    for i in range(nx):
+        Fy[0, i] *= scale[0, i]  # only outflow (upward) exists there
+        top += Fy[0, i]
+    for j in range(ny):
+        Fx[j, 0] *= scale[j, nx - 1] if Fx[j, 0] > 0 else scale[j, 0]
+        for i in range(1, nx):
+            Fx[j, i] *= scale[j, i - 1] if Fx[j, i] > 0 else scale[j, i]
+        if j < ny - 1:
+            for i in range(nx):
+                Fy[j + 1, i] *= scale[j, i] if Fy[j + 1, i] > 0 else scale[j + 1, i]
+        else:
+            for i in range(nx):
+                Fy[ny, i] *= scale[ny - 1, i]
+                bottom += Fy[ny, i]
+        for i in range(nx):
+            right = Fx[j, i + 1] if i < nx - 1 else Fx[j, 0]
+            div = (right - Fx[j, i]) + (Fy[j + 1, i] - Fy[j, i])
+            h[j, i] = max(h[j, i] - div * dt_area, 0.0)  # round-off below zero only
+    # a full channel spills down, row by row, and out of the lowest into the groove
+    spilled = 0.0
+    flooded = -1
+    for j in range(ny):
+        full = H_c[j]
+        for i in range(nx):
+            if h[j, i] > full:
+                if flooded < 0:
+                    flooded = j * nx + i
+                extra = h[j, i] - full
+                h[j, i] = full
+                if j < ny - 1:
+                    h[j + 1, i] += extra
+                else:
+                    spilled += extra * area
+    gap = 0.0
+    for k in range(out_cols.shape[0]):
+        gap += gap_part[k] * scale[ny - 1, out_cols[k]] * sub
+    return -top * sub, gap, bottom * sub - gap + spilled, flooded
+
+
+@njit(cache=True, nogil=True)
 def advance(h, qx, qy, H_c, H_f, mu_ratio, nu_oil, a_p, supply, sup_cols, sup_share, in_cols,
-            out_cols, out_open, groove_open, dx, dy, dt, n_sub, beta_max, supply_even=0.0):
-    """``n_sub`` sub-steps of dt on the film h (ny, nx), in place; ``supply`` [m^3/s] enters
-    the top row over the columns sup_cols in the shares sup_share, ``supply_even`` spread
-    evenly over the top row.  The upper gap covers the columns in_cols; the lower gap the
-    columns out_cols, of whose width the shares out_open are open (inertia throws oil
-    through the gap there, through the groove flank's open share ``groove_open`` elsewhere).
+            out_cols, out_open, groove_open, dx, dy, dt, cfl, max_sub, beta_max,
+            supply_even=0.0):
+    """Advance the film h (ny, nx) by dt, in place, in sub-steps each as long as the local
+    CFL condition allows: dt_sub * sum(d outflow / dh) / area <= ``cfl`` in every cell
+    (each cell's own film and faces, not the thickest film anywhere times the fastest gas
+    anywhere).  Each sub-step is Shu and Osher's two-stage strong-stability-preserving
+    Runge-Kutta (Heun: the mean of the film and two Euler steps of it), second order in
+    time; as the Euler step keeps h >= 0 and the mass balance exact, so does their mean.
+    A sub-step is taken again, shorter, when the film after its first stage (the supply
+    onto a thin film, say) allows less than half of it.
+
+    ``supply`` [m^3/s] enters the top row over the columns sup_cols in the shares
+    sup_share, ``supply_even`` spread evenly over the top row.  The upper gap covers the
+    columns in_cols; the lower gap the columns out_cols, of whose width the shares
+    out_open are open (inertia throws oil through the gap there, through the groove
+    flank's open share ``groove_open`` elsewhere).
 
     A flooded land (seed 000 Fig. 20, the oil piling up at its source): a film above
     beta_max of the channel depth is dragged as at beta_max (Eq. 15 holds no further),
@@ -48,123 +216,57 @@ def advance(h, qx, qy, H_c, H_f, mu_ratio, nu_oil, a_p, supply, sup_cols, sup_sh
     the row below, and from the lowest row into the groove of the lower ring (over its
     upper flank), as released to the groove.
 
-    Returns (status, row, column, supplied, loc, gap, groove): status FLOODED with the
-    first cell (row-major) whose film fills the channel after a sub-step (the spill
-    happened there), else OK; the volumes [m^3] through the boundaries over the
-    sub-steps done."""
+    Returns (status, row, column, sub-steps, supplied, loc, gap, groove): status FLOODED
+    with the first cell (row-major) whose film filled the channel in a sub-step (the
+    spill happened there), STIFF when dt needs more than ``max_sub`` sub-steps (the film
+    is left where the last one took it), else OK; the volumes [m^3] through the
+    boundaries over the sub-steps done."""
     ny, nx = h.shape
-    area = dx * dy
-    Fx = np.empty((ny, nx))
-    Fy = np.empty((ny + 1, nx))
-    scale = np.empty((ny, nx))
+    Fx, Fy = np.empty((ny, nx)), np.empty((ny + 1, nx))
+    scale, start, speed = np.empty((ny, nx)), np.empty((ny, nx)), np.empty(nx)
     inertia = -a_p / (3.0 * nu_oil)  # q = inertia * h^3, + downward
-    dt_area = dt / area
     acc_s = acc_loc = acc_gap = acc_groove = 0.0
-    even = supply_even * dt / (area * nx)
     flooded = -1
     flank = np.full(nx, groove_open)  # open share of each column's lower flank
     for k in range(out_cols.shape[0]):
         flank[out_cols[k]] = out_open[k] + (1.0 - out_open[k]) * groove_open
     gap_part = np.empty(out_cols.shape[0])
-    for _ in range(n_sub):
-        for k in range(sup_cols.shape[0]):
-            h[0, sup_cols[k]] += supply * sup_share[k] * dt / area
-        if even > 0.0:
-            for i in range(nx):
-                h[0, i] += even
-        for j in range(ny):
-            # x faces: face i between cells i-1 and i (periodic); the donor is upstream
-            inv = 1.0 / H_c[j]
-            q = qx[j, 0]
-            Fx[j, 0] = _shear(h[j, nx - 1] if q > 0 else h[j, 0], inv, mu_ratio) * q * dy
-            for i in range(1, nx):  # (the periodic column peeled off: the loop vectorizes)
-                q = qx[j, i]
-                Fx[j, i] = _shear(h[j, i - 1] if q > 0 else h[j, i], inv, mu_ratio) * q * dy
-            # y face above row j: the upper flank (j = 0) takes oil only through the gap
-            # with reverse gas flow; inside, gas shear and inertia from the upstream row
-            if j == 0:
-                for i in range(nx):
-                    Fy[0, i] = 0.0
-                for k in range(in_cols.shape[0]):
-                    c = in_cols[k]
-                    if qy[0, c] < 0:
-                        Fy[0, c] = _shear(h[0, c], 1.0 / H_f[0], mu_ratio) * qy[0, c] * dx
-            else:
-                inv = 1.0 / H_f[j]
-                for i in range(nx):
-                    q = qy[j, i]
-                    donor = h[j - 1, i] if q > 0 else h[j, i]
-                    lifted = h[j - 1, i] if inertia > 0 else h[j, i]
-                    Fy[j, i] = (_shear(donor, inv, mu_ratio) * q * dx
-                                + inertia * lifted * lifted * lifted * dx)
-        # lower flank: gas into the groove / the gap, inertia at the gap and the open flank
-        inv = 1.0 / H_f[ny]
-        for i in range(nx):
-            hb = h[ny - 1, i]
-            q = qy[ny, i]
-            gas = _shear(hb, inv, mu_ratio) * q * dx if q > 0 else 0.0
-            thrown = flank[i] * inertia * hb * hb * hb * dx if inertia > 0 else 0.0
-            Fy[ny, i] = gas + thrown
-        # what of it passes the lower gap: the gas there (the gap's jet carries the
-        # column's gas), and the oil thrown through the gap's open width
-        for k in range(out_cols.shape[0]):
-            c = out_cols[k]
-            hb = h[ny - 1, c]
-            gas = _shear(hb, inv, mu_ratio) * qy[ny, c] * dx if qy[ny, c] > 0 else 0.0
-            thrown = out_open[k] * inertia * hb * hb * hb * dx if inertia > 0 else 0.0
-            gap_part[k] = gas + thrown
-        # cap each cell's outflow at its content (h >= 0, mass conserved exactly)
+    done, n = 0.0, 0
+    rate = _fluxes(h, qx, qy, H_c, H_f, mu_ratio, inertia, in_cols, out_cols, out_open, flank, dx, dy, Fx, Fy, gap_part, speed)
+    while done < dt:
+        if n == max_sub:
+            return STIFF, -1, -1, n, acc_s, acc_loc, acc_gap, acc_groove
+        n += 1
+        rest = dt - done
+        start[:] = h
+        while True:
+            # the CFL limit, else the rest of dt, else half of the rest when the limit
+            # leaves more than half of it (no sliver left over)
+            sub = cfl / rate if rate * rest > cfl else rest
+            if 0.5 * rest < sub < rest:
+                sub = 0.5 * rest
+            l1, g1, r1, f1 = _update(h, sub, H_c, supply, sup_cols, sup_share, supply_even, out_cols, dx, dy, Fx, Fy, gap_part, scale)
+            later = _fluxes(h, qx, qy, H_c, H_f, mu_ratio, inertia, in_cols, out_cols, out_open, flank, dx, dy, Fx, Fy, gap_part, speed)
+            if later * sub <= 2.0 * cfl:
+                break
+            h[:] = start
+            rate = _fluxes(h, qx, qy, H_c, H_f, mu_ratio, inertia, in_cols, out_cols, out_open, flank, dx, dy, Fx, Fy, gap_part, speed)
+            rate = max(rate, later)
+        l2, g2, r2, f2 = _update(h, sub, H_c, supply, sup_cols, sup_share, supply_even, out_cols, dx, dy, Fx, Fy, gap_part, scale)
         for j in range(ny):
             for i in range(nx):
-                right = Fx[j, i + 1] if i < nx - 1 else Fx[j, 0]
-                out = (max(-Fx[j, i], 0.0) + max(right, 0.0)
-                       + max(-Fy[j, i], 0.0) + max(Fy[j + 1, i], 0.0)) * dt
-                content = h[j, i] * area
-                scale[j, i] = content / max(out, 1e-300) if out > content else 1.0
-        # the capped fluxes and the update, row by row (each row's lower face scaled first)
-        top = bottom = 0.0
-        for i in range(nx):
-            Fy[0, i] *= scale[0, i]  # only outflow (upward) exists there
-            top += Fy[0, i]
-        for j in range(ny):
-            Fx[j, 0] *= scale[j, nx - 1] if Fx[j, 0] > 0 else scale[j, 0]
-            for i in range(1, nx):
-                Fx[j, i] *= scale[j, i - 1] if Fx[j, i] > 0 else scale[j, i]
-            if j < ny - 1:
-                for i in range(nx):
-                    Fy[j + 1, i] *= scale[j, i] if Fy[j + 1, i] > 0 else scale[j + 1, i]
-            else:
-                for i in range(nx):
-                    Fy[ny, i] *= scale[ny - 1, i]
-                    bottom += Fy[ny, i]
-            for i in range(nx):
-                right = Fx[j, i + 1] if i < nx - 1 else Fx[j, 0]
-                div = (right - Fx[j, i]) + (Fy[j + 1, i] - Fy[j, i])
-                h[j, i] = max(h[j, i] - div * dt_area, 0.0)  # round-off below zero only
-        # a full channel spills down, row by row, and out of the lowest into the groove
-        spilled = 0.0
-        for j in range(ny):
-            full = H_c[j]
-            for i in range(nx):
-                if h[j, i] > full:
-                    if flooded < 0:
-                        flooded = j * nx + i
-                    extra = h[j, i] - full
-                    h[j, i] = full
-                    if j < ny - 1:
-                        h[j + 1, i] += extra
-                    else:
-                        spilled += extra * area
-        gap = 0.0
-        for k in range(out_cols.shape[0]):
-            gap += gap_part[k] * scale[ny - 1, out_cols[k]] * dt
-        acc_s += (supply + supply_even) * dt
-        acc_loc += -top * dt
-        acc_gap += gap
-        acc_groove += bottom * dt - gap + spilled
+                h[j, i] = 0.5 * (start[j, i] + h[j, i])
+        rate = _fluxes(h, qx, qy, H_c, H_f, mu_ratio, inertia, in_cols, out_cols, out_open, flank, dx, dy, Fx, Fy, gap_part, speed)
+        if flooded < 0:
+            flooded = f1 if f1 >= 0 else f2
+        done = done + sub if sub < rest else dt
+        acc_s += (supply + supply_even) * sub
+        acc_loc += 0.5 * (l1 + l2)
+        acc_gap += 0.5 * (g1 + g2)
+        acc_groove += 0.5 * (r1 + r2)
     if flooded >= 0:
-        return FLOODED, flooded // nx, flooded % nx, acc_s, acc_loc, acc_gap, acc_groove
-    return OK, -1, -1, acc_s, acc_loc, acc_gap, acc_groove
+        return FLOODED, flooded // nx, flooded % nx, n, acc_s, acc_loc, acc_gap, acc_groove
+    return OK, -1, -1, n, acc_s, acc_loc, acc_gap, acc_groove
 
 
 @njit(cache=True, nogil=True)

@@ -40,6 +40,10 @@ from .land_kernel import shear_factor  # seed 000 Eq. 15, compiled  # noqa: F401
 
 #: film share of the gas channel beyond which Eq. 15 is held (the channel filling)
 BETA_MAX = land_kernel.BETA_CAP
+#: share of a cell's content a sub-step may move per unit change of its film: donor-cell
+#: upwinding stays monotone up to 1 (dt sum(d outflow/dh) / area <= 1), half of it leaves
+#: room for the film changing within the sub-step
+CFL = 0.5
 MAX_SUBSTEPS = 20000
 
 
@@ -290,51 +294,36 @@ class Drive:
 
 
 def step(land: Land, state: FilmState, drive: Drive, dt: float) -> FilmState:
-    """Advance the film by dt with explicit donor-cell sub-steps (CFL 0.45).
+    """Advance the film by dt with explicit donor-cell sub-steps, each as long as the
+    local CFL condition allows (``CFL``; :func:`.land_kernel.advance`).
 
-    Each sub-step (compiled: :func:`.land_kernel.advance`): the supply enters the top
-    row over its opening's columns, the even supply over the whole top row; every face
-    flux takes the film of its upstream cell, gas shear ``shear_factor(h, H) q_gas`` on
-    the x faces (H at the row centre) and the y faces (H at the face), inertia
-    ``-a_p h^3 / (3 nu)`` on the y faces; at the upper flank only the upper gap's reverse
-    gas flow takes oil out (over the gap's columns); at the lower flank the gas into the
-    groove or the gap, and inertia through the gap's open width and the open share of the
-    groove flank elsewhere.  Each
-    cell's outflow is capped at its content, and h is updated from the flux divergence."""
+    Each sub-step (compiled): every face flux takes the film of its upstream cell, gas
+    shear ``shear_factor(h, H) q_gas`` on the x faces (H at the row centre) and the y
+    faces (H at the face), inertia ``-a_p h^3 / (3 nu)`` on the y faces; at the upper
+    flank only the upper gap's reverse gas flow takes oil out (over the gap's columns);
+    at the lower flank the gas into the groove or the gap, and inertia through the gap's
+    open width and the open share of the groove flank elsewhere.  Each cell's outflow is
+    capped at its content, h is updated from the flux divergence, and the supply enters
+    the top row over its opening's columns, the even supply over the whole top row."""
     H_c, H_f = land.rows()
     h = state.h.copy()
-    h_max, beta = land_kernel.peaks(h, H_c)
-    n_sub = _substeps(land, h_max, beta, drive, dt)
     sup_cols, sup_share, _ = drive.supply_at.arrays
     in_cols, out_cols, out_open = drive.gap_in.arrays[0], *drive.gap_out.arrays[::2]
-    status, *_, supplied, loc, gap, groove = land_kernel.advance(
+    status, _, _, n_sub, supplied, loc, gap, groove = land_kernel.advance(
         h, np.ascontiguousarray(drive.gas.qx, dtype=float),
         np.ascontiguousarray(drive.gas.qy, dtype=float), H_c, H_f, drive.mu_ratio, drive.nu_oil,
         float(drive.a_p), drive.supply, sup_cols, sup_share, in_cols, out_cols, out_open,
-        float(drive.groove_open), land.dx, land.dy, dt / n_sub, n_sub, BETA_MAX,
+        float(drive.groove_open), land.dx, land.dy, dt, CFL, MAX_SUBSTEPS, BETA_MAX,
         float(drive.supply_even))
+    if status == land_kernel.STIFF:
+        raise ValueError(f"oil transport needs more than {MAX_SUBSTEPS} CFL sub-steps in "
+                         f"dt = {dt:g} s; valid: a step the film's fastest cell crosses in at "
+                         f"most {MAX_SUBSTEPS} sub-steps (a shorter step)")
     if not np.all(np.isfinite(h)):
         raise ValueError("oil film became non-finite")
     acc = np.array([supplied, loc, gap, groove])
     return FilmState(h=h, supplied=state.supplied + acc[0], loc=state.loc + acc[1],
                      released_gap=state.released_gap + acc[2],
                      released_groove=state.released_groove + acc[3], initial=state.initial,
-                     time=state.time + dt, extra=dict(rates=acc / dt,
+                     time=state.time + dt, extra=dict(rates=acc / dt, substeps=int(n_sub),
                                                       flooded=status == land_kernel.FLOODED))
-
-
-def _substeps(land, h_max, beta, drive, dt):
-    """CFL sub-steps for the film's largest thickness h_max and depth share beta."""
-    h_max = max(h_max, 1e-7)
-    beta = min(beta, BETA_MAX)
-    c = shear_factor(beta, 1.0, drive.mu_ratio)
-    gas_speed = 4.0 * c / h_max  # d(q_oil)/dh per unit gas flow, beta^2 growth with margin
-    qx_max, qy_max = drive.gas.peaks
-    sx = gas_speed * qx_max
-    sy = gas_speed * qy_max + abs(drive.a_p) * h_max ** 2 / drive.nu_oil
-    rate = sx / land.dx + sy / land.dy
-    n = max(1, int(math.ceil(dt * rate / 0.45)))
-    if n > MAX_SUBSTEPS:
-        raise ValueError(f"oil transport needs {n} sub-steps in dt = {dt:g} s (CFL); "
-                         f"valid: at most {MAX_SUBSTEPS}")
-    return n
