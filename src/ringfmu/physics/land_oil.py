@@ -238,7 +238,9 @@ def far_field(land: Land, weights, gap_in: Opening, gap_out: Opening, Q_in: floa
 
 @dataclass
 class FilmState:
-    """Film thickness h (ny, nx) [m] and the volumes through the boundaries [m^3]."""
+    """Film thickness h (ny, nx) [m] and the volumes through the boundaries [m^3];
+    ``settled``: what a solve for the periodic state (:mod:`.land_settle`) put onto the
+    land besides."""
 
     h: np.ndarray
     supplied: float = 0.0
@@ -248,6 +250,7 @@ class FilmState:
     initial: float = 0.0
     time: float = 0.0
     extra: dict = field(default_factory=dict)
+    settled: float = 0.0
 
 
 def initial_state(land: Land, h0: float) -> FilmState:
@@ -261,11 +264,11 @@ def volume(land: Land, state: FilmState) -> float:
 
 
 def balance(land: Land, state: FilmState, on_land: float | None = None) -> float:
-    """Land + LOC + released - supplied - initial: zero up to round-off [m^3]
+    """Land + LOC + released - supplied - initial - settled: zero up to round-off [m^3]
     (``on_land``: the volume on the land, when already summed)."""
     on_land = volume(land, state) if on_land is None else on_land
     return (on_land + state.loc + state.released_gap + state.released_groove - state.supplied
-            - state.initial)
+            - state.initial - state.settled)
 
 
 @dataclass(frozen=True)
@@ -326,4 +329,5 @@ def step(land: Land, state: FilmState, drive: Drive, dt: float) -> FilmState:
                      released_gap=state.released_gap + acc[2],
                      released_groove=state.released_groove + acc[3], initial=state.initial,
                      time=state.time + dt, extra=dict(rates=acc / dt, substeps=int(n_sub),
-                                                      flooded=status == land_kernel.FLOODED))
+                                                      flooded=status == land_kernel.FLOODED),
+                     settled=state.settled)
