@@ -33,3 +33,9 @@ def test_bench_master_runs(fmu_dir):
 @pytest.mark.slow
 def test_bench_sweep_runs():
     assert _run("bench_sweep.py", "--n", "1", "--step", "8")
+
+
+@pytest.mark.slow
+def test_bench_land_settle_runs():
+    out = _run("bench_land_settle.py", "--step", "4", "--replay-cycles", "3")
+    assert "ratio settle / one replayed cycle" in out and "converged True" in out

@@ -42,6 +42,9 @@ MODEL_TOL = 1e-4
 #: a guess that is no film at all has no slope (Eq. 15 goes as h^2): the averaged model
 #: starts from this film everywhere [m]
 START_FILM = 1e-7
+#: a polishing step is taken back when the next cycles change the film GROWTH times as
+#: much as after the best step so far; tau then shrinks by SHRINK, else grows by GROW
+GROWTH, SHRINK, GROW = 1.5, 0.25, 2.0
 #: exact cycles between the polishing steps (the fast modes a step stirs relax in one)
 RELAX = 2
 #: share of a film beyond its full channel the averaged model spills per cycle: fast
@@ -59,7 +62,7 @@ def _f(b):
 
 class CycleAverage:
     """The change over one cycle of a film frozen through the cycle of ``drives`` (each
-    lasting dt): the face fluxes of :func:`.land_oil.step`, each drive's gas flow and
+    lasting dt, a number or one per drive): the face fluxes of :func:`.land_oil.step`, each drive's gas flow and
     inertia summed by the direction it carries the oil (the donor cell)."""
 
     def __init__(self, land: land_oil.Land, drives, dt: float):
@@ -72,7 +75,7 @@ class CycleAverage:
         self.B = np.zeros(nx)  # inertia thrown through the lower flank's open share
         self.source = np.zeros((ny, nx))  # supply over the cycle [m]
         area = land.dx * land.dy
-        for d in drives:
+        for d, dt in zip(drives, _durations(drives, dt)):
             m = d.mu_ratio * dt
             self.Axp += m * np.maximum(d.gas.qx, 0.0)
             self.Axm += m * np.minimum(d.gas.qx, 0.0)
@@ -154,16 +157,20 @@ class Settled:
     converged: bool
 
 
+def _durations(drives, dt):
+    return np.broadcast_to(np.asarray(dt, dtype=float), (len(drives),))
+
+
 def cycle(land, state, drives, dt):
-    """One cycle of the exact map: every drive for dt."""
-    for d in drives:
-        state = land_oil.step(land, state, d, dt)
+    """One cycle of the exact map: every drive for dt (a number or one per drive)."""
+    for d, h in zip(drives, _durations(drives, dt)):
+        state = land_oil.step(land, state, d, float(h))
     return state
 
 
 def _ptc(J_of, residual, h, tau, tol, max_iterations, scale):
     """Pseudo-transient continuation to residual(h) = 0 (switched evolution relaxation:
-    tau grows as the residual falls); stops below tol (summed |residual|)."""
+    tau grows as the summed |residual| falls); stops below tol."""
     last = None
     for _ in range(max_iterations):
         R = residual(h)
@@ -187,8 +194,9 @@ def _damped(delta, h, scale):
     return delta if worst <= 1.0 else delta / worst
 
 
-def settle(land, state, drives, dt, tol=1e-3, max_iterations=400):
-    """The periodic state of the film under the repeating ``drives`` (each lasting dt),
+def settle(land, state, drives, dt, tol=1e-3, max_iterations=400, log=None):
+    """The periodic state of the film under the repeating ``drives`` (each lasting dt, a
+    number or one per drive),
     from ``state``: stops when one exact cycle changes the land's oil by at most ``tol``
     of its supply and the film by at most ``tol`` of itself (sum |dh| / sum h).
 
@@ -200,11 +208,12 @@ def settle(land, state, drives, dt, tol=1e-3, max_iterations=400):
     model = CycleAverage(land, drives, dt)
     supplied = model.supplied
     area = land.dx * land.dy
+    scale = STEP_SCALE * model.H_c.min()
     h, tau = _ptc(model.jacobian, model.change, state.h + START_FILM, TAU0,
-                  MODEL_TOL * supplied / area, max_iterations, STEP_SCALE * model.H_c.min())
+                  MODEL_TOL * supplied / area, max_iterations, scale)
     moved = float(h.sum() - state.h.sum()) * area
     state = replace(state, h=h, settled=state.settled + moved)
-    n_cycles, it = 0, 0
+    n_cycles, it, best = 0, 0, None
     for it in range(max_iterations + 1):
         for _ in range(RELAX):
             before, state = state, cycle(land, state, drives, dt)
@@ -213,11 +222,21 @@ def settle(land, state, drives, dt, tol=1e-3, max_iterations=400):
         film = float(state.h.sum())
         imbalance = abs(float(R.sum())) * area / supplied if supplied > 0 else 0.0
         repeat = float(np.abs(R).sum()) / film if film > 0 else 0.0
+        if log:
+            log(n_cycles, imbalance, repeat, tau)
         if imbalance <= tol and repeat <= tol or it == max_iterations:
             break
+        size = float(np.abs(R).sum())
+        if best is not None and size > GROWTH * best[1]:
+            state, size, R = best  # the step made it worse: back, and a shorter one
+            tau = max(tau * SHRINK, 1.0)
+        else:
+            if best is not None:
+                tau = min(tau * GROW, TAU_MAX)
+            best = (state, size, R)
         J = model.jacobian(state.h)
         delta = spla.spsolve(J - sp.identity(J.shape[0], format="csc") / tau, -R.ravel())
-        h = np.maximum(state.h + delta.reshape(R.shape), 0.0)
+        h = np.maximum(state.h + _damped(delta.reshape(R.shape), state.h, scale), 0.0)
         added = float(h.sum() - state.h.sum()) * area
         moved += added
         state = replace(state, h=h, settled=state.settled + added)
