@@ -231,8 +231,15 @@ def advance(h, qx, qy, H_c, H_f, mu_ratio, nu_oil, a_p, supply, sup_cols, sup_sh
     for k in range(out_cols.shape[0]):
         flank[out_cols[k]] = out_open[k] + (1.0 - out_open[k]) * groove_open
     gap_part = np.empty(out_cols.shape[0])
+    # the fluxes of h as it stands (into Fx, Fy, gap_part; their CFL rate), and an Euler
+    # step of them (into h)
+    fluxes = lambda: _fluxes(
+        h, qx, qy, H_c, H_f, mu_ratio, inertia, in_cols, out_cols, out_open, flank, dx, dy,
+        Fx, Fy, gap_part, speed)
+    euler = lambda sub: _update(h, sub, H_c, supply, sup_cols, sup_share, supply_even,
+                                out_cols, dx, dy, Fx, Fy, gap_part, scale)
     done, n = 0.0, 0
-    rate = _fluxes(h, qx, qy, H_c, H_f, mu_ratio, inertia, in_cols, out_cols, out_open, flank, dx, dy, Fx, Fy, gap_part, speed)
+    rate = fluxes()
     while done < dt:
         if n == max_sub:
             return STIFF, -1, -1, n, acc_s, acc_loc, acc_gap, acc_groove
@@ -245,18 +252,17 @@ def advance(h, qx, qy, H_c, H_f, mu_ratio, nu_oil, a_p, supply, sup_cols, sup_sh
             sub = cfl / rate if rate * rest > cfl else rest
             if 0.5 * rest < sub < rest:
                 sub = 0.5 * rest
-            l1, g1, r1, f1 = _update(h, sub, H_c, supply, sup_cols, sup_share, supply_even, out_cols, dx, dy, Fx, Fy, gap_part, scale)
-            later = _fluxes(h, qx, qy, H_c, H_f, mu_ratio, inertia, in_cols, out_cols, out_open, flank, dx, dy, Fx, Fy, gap_part, speed)
+            l1, g1, r1, f1 = euler(sub)
+            later = fluxes()
             if later * sub <= 2.0 * cfl:
                 break
             h[:] = start
-            rate = _fluxes(h, qx, qy, H_c, H_f, mu_ratio, inertia, in_cols, out_cols, out_open, flank, dx, dy, Fx, Fy, gap_part, speed)
-            rate = max(rate, later)
-        l2, g2, r2, f2 = _update(h, sub, H_c, supply, sup_cols, sup_share, supply_even, out_cols, dx, dy, Fx, Fy, gap_part, scale)
+            rate = max(fluxes(), later)
+        l2, g2, r2, f2 = euler(sub)
         for j in range(ny):
             for i in range(nx):
                 h[j, i] = 0.5 * (start[j, i] + h[j, i])
-        rate = _fluxes(h, qx, qy, H_c, H_f, mu_ratio, inertia, in_cols, out_cols, out_open, flank, dx, dy, Fx, Fy, gap_part, speed)
+        rate = fluxes()
         if flooded < 0:
             flooded = f1 if f1 >= 0 else f2
         done = done + sub if sub < rest else dt

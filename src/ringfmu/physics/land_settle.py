@@ -180,24 +180,23 @@ def _ptc(J_of, residual, h, tau, tol, max_iterations, scale):
         if last is not None:
             tau = min(tau * min(max(last / size, 0.5), 4.0), TAU_MAX)
         last = size
-        J = J_of(h)
-        delta = spla.spsolve(J - sp.identity(J.shape[0], format="csc") / tau, -R.ravel())
-        h = np.maximum(h + _damped(delta.reshape(h.shape), h, scale), 0.0)
+        h = _step(J_of(h), R, h, tau, scale)
     return h, tau
 
 
-def _damped(delta, h, scale):
-    """The step delta, shortened so that no cell changes by more than its film plus
-    ``scale`` (a linear step from a thin film would pile a supply it cannot yet carry
-    away into its cell)."""
+def _step(J, R, h, tau, scale):
+    """h after the pseudo-time step (J - I / tau) delta = -R, shortened so that no cell
+    changes by more than its film plus ``scale`` (a linear step from a thin film would
+    pile a supply it cannot yet carry away into its cell), and no film below zero."""
+    delta = spla.spsolve(J - sp.identity(J.shape[0], format="csc") / tau, -R.ravel())
+    delta = delta.reshape(h.shape)
     worst = float(np.max(np.abs(delta) / (h + scale)))
-    return delta if worst <= 1.0 else delta / worst
+    return np.maximum(h + (delta if worst <= 1.0 else delta / worst), 0.0)
 
 
-def settle(land, state, drives, dt, tol=1e-3, max_iterations=400, log=None):
+def settle(land, state, drives, dt, tol=1e-3, max_iterations=400):
     """The periodic state of the film under the repeating ``drives`` (each lasting dt, a
-    number or one per drive),
-    from ``state``: stops when one exact cycle changes the land's oil by at most ``tol``
+    number or one per drive), from ``state``: stops when one exact cycle changes the land's oil by at most ``tol``
     of its supply and the film by at most ``tol`` of itself (sum |dh| / sum h).
 
     First the cycle-averaged model's own steady state (:func:`_ptc`, no exact cycle),
@@ -219,14 +218,11 @@ def settle(land, state, drives, dt, tol=1e-3, max_iterations=400, log=None):
             before, state = state, cycle(land, state, drives, dt)
         n_cycles += RELAX
         R = state.h - before.h
-        film = float(state.h.sum())
+        film, size = float(state.h.sum()), float(np.abs(R).sum())
         imbalance = abs(float(R.sum())) * area / supplied if supplied > 0 else 0.0
-        repeat = float(np.abs(R).sum()) / film if film > 0 else 0.0
-        if log:
-            log(n_cycles, imbalance, repeat, tau)
+        repeat = size / film if film > 0 else 0.0
         if imbalance <= tol and repeat <= tol or it == max_iterations:
             break
-        size = float(np.abs(R).sum())
         if best is not None and size > GROWTH * best[1]:
             state, size, R = best  # the step made it worse: back, and a shorter one
             tau = max(tau * SHRINK, 1.0)
@@ -234,9 +230,7 @@ def settle(land, state, drives, dt, tol=1e-3, max_iterations=400, log=None):
             if best is not None:
                 tau = min(tau * GROW, TAU_MAX)
             best = (state, size, R)
-        J = model.jacobian(state.h)
-        delta = spla.spsolve(J - sp.identity(J.shape[0], format="csc") / tau, -R.ravel())
-        h = np.maximum(state.h + _damped(delta.reshape(R.shape), state.h, scale), 0.0)
+        h = _step(model.jacobian(state.h), R, state.h, tau, scale)
         added = float(h.sum() - state.h.sum()) * area
         moved += added
         state = replace(state, h=h, settled=state.settled + added)
