@@ -13,17 +13,9 @@ runs until a cycle changes the land's oil by less than ``--tol`` of its supply, 
 from __future__ import annotations
 
 import argparse
-import math
 import time
 
-import numpy as np
-
-from ringfmu import MODELS
-from ringfmu.fmi.slaves.oil_transport import WEIGHTS
-from ringfmu.physics import hybrid_flow, land_oil, land_settle
-from ringfmu.physics import oil as oil_props
-from ringfmu.physics.flow_predictor import FlowPredictor
-from ringfmu.physics.land_gas import CrossSection
+from ringfmu.physics import land_oil, land_settle
 from ringfmu.studies import land_oil as study
 from ringfmu.studies import units
 
@@ -32,25 +24,10 @@ SLOW_DEG = 10.0
 
 def land_and_drives(scenario, step_deg, supply_g_h):
     cycle = study.boundary_cycle(scenario, step_deg=step_deg)
-    p = units.parameters(scenario, "OilTransport")
-    section = CrossSection(p["h_land2"], p["c_land2"], p["chamfer_top"], p["chamfer_bottom"])
-    C = math.pi * p["bore"]
-    widths = (p["gap_width1"], p["gap_width2"], p["streak_width"])
-    land = land_oil.Land(C, section, land_oil.land_cells(p["nx"], C, widths), int(p["ny"]))
-    weights, predictor = land_oil.row_weights(land), FlowPredictor(MODELS / WEIGHTS)
-    oil = oil_props.from_viscosity_grades(p["nu40"], p["nu100"], p["rho40"], p["alpha0"])
-    x = lambda phi: phi / 360.0 * C
+    params = units.parameters(scenario, "OilTransport")
     every = int(round(SLOW_DEG / step_deg))
-    supply = supply_g_h / 3.6e6
-    drives = []
-    for k in range(0, len(cycle["a_p"]), every):
-        mean = lambda name: float(np.mean(cycle[name][k:k + every]))
-        flows = hybrid_flow.LandFlows(*(mean(n) for n in ("mdot_in", "mdot_out", "mdot_top",
-                                                          "mdot_bottom", "p_in", "p_land", "T_gas")))
-        drives.append(hybrid_flow.drive_for(
-            land, weights, predictor, flows, oil, p["T_oil"], mean("a_p"), supply, x(p["phi_supply"]),
-            x(p["phi_gap1"]), x(p["phi_gap2"]), widths, 1.0 - mean("lift2") / p["clearance2"],
-            streak_mass=supply)[0])
+    land, drives, _, oil = study.land_drives(cycle, params, params["phi_supply"], supply_g_h / 3.6e6,
+                                             every)
     return land, drives, cycle["h"] * every, oil.rho0
 
 

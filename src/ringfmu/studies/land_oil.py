@@ -51,36 +51,47 @@ def boundary_cycle(path=DEFAULT_SCENARIO, positive=False, step_deg=1.0, fmu_dir=
                 theta=np.asarray(cols["CrankKinematics.theta"])[last])
 
 
-def equilibrium(cycle, params, phi_supply, supply=7.2e-3 / 3600, max_cycles=4000, tol=5e-3,
-                predictor=True):
-    """Replay the periodic cycle until the oil mass changes by < tol over 10 % of the run.
+def land_drives(cycle, params, phi_supply, supply, every=1, predictor=True):
+    """The scenario's land and what moves its oil over each step of the recorded cycle
+    (means over ``every`` of its samples, as the master hands them to a slow unit).
 
     ``params``: the OilTransport unit's parameters and inputs as the scenario sets them
     (:func:`..studies.units.parameters`): the land's section and grid, the top ring's
     running gap, the second ring's clearance, the oil, the gap positions; the supply
-    enters at ``phi_supply`` [deg].  Returns per-cycle arrays (oil mass, LOC, release
-    [kg]) and the final film.
-    """
+    [kg/s] enters at ``phi_supply`` [deg].  Returns (land, drives, steps the trained
+    flow field was used in, oil)."""
     p = params
     section = CrossSection(p["h_land2"], p["c_land2"], p["chamfer_top"], p["chamfer_bottom"])
     C = math.pi * p["bore"]
-    nx = land_oil.land_cells(p["nx"], C, (p["gap_width1"], p["gap_width2"], p["streak_width"]))
-    land = land_oil.Land(C, section, nx, int(p["ny"]))
+    widths = (p["gap_width1"], p["gap_width2"], p["streak_width"])
+    land = land_oil.Land(C, section, land_oil.land_cells(p["nx"], C, widths), int(p["ny"]))
     weights = land_oil.row_weights(land)
     pred = FlowPredictor(MODELS / WEIGHTS) if predictor else None
     oil = oil_props.from_viscosity_grades(p["nu40"], p["nu100"], p["rho40"], p["alpha0"])
     x = lambda phi: phi / 360.0 * land.circumference
     drives, used = [], 0
-    for k in range(len(cycle["a_p"])):
-        flows = hybrid_flow.LandFlows(*(float(cycle[n][k]) for n in (
+    for k in range(0, len(cycle["a_p"]), every):
+        mean = lambda name: float(np.mean(cycle[name][k:k + every]))
+        flows = hybrid_flow.LandFlows(*(mean(n) for n in (
             "mdot_in", "mdot_out", "mdot_top", "mdot_bottom", "p_in", "p_land", "T_gas")))
-        d, u = hybrid_flow.drive_for(land, weights, pred, flows, oil, p["T_oil"], float(cycle["a_p"][k]),
+        d, u = hybrid_flow.drive_for(land, weights, pred, flows, oil, p["T_oil"], mean("a_p"),
                                      supply, x(phi_supply), x(p["phi_gap1"]), x(p["phi_gap2"]),
-                                     (p["gap_width1"], p["gap_width2"], p["streak_width"]),
-                                     1.0 - float(cycle["lift2"][k]) / p["clearance2"],
+                                     widths, 1.0 - mean("lift2") / p["clearance2"],
                                      streak_mass=supply)
         drives.append(d)
         used += u
+    return land, drives, used, oil
+
+
+def equilibrium(cycle, params, phi_supply, supply=7.2e-3 / 3600, max_cycles=4000, tol=5e-3,
+                predictor=True):
+    """Replay the periodic cycle until the oil mass changes by < tol over 10 % of the run.
+
+    ``params``, ``phi_supply``, ``supply``: as :func:`land_drives`.  Returns per-cycle
+    arrays (oil mass, LOC, release [kg]) and the final film.
+    """
+    p = params
+    land, drives, used, oil = land_drives(cycle, params, phi_supply, supply, predictor=predictor)
     state = land_oil.initial_state(land, 0.0)
     hist = {"m_oil": [], "loc": [], "release": []}
     rho = oil.rho0
