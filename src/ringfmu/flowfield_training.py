@@ -63,8 +63,7 @@ def sample(n: int, seed: int) -> np.ndarray:
 
 
 def case_of(params) -> land_cfd.WindowCase:
-    L, c, ct, cb, w, s, g, T, p_in, p_out = (float(v) for v in params)
-    return land_cfd.WindowCase(CrossSection(L, c, ct, cb), w, s, g, p_in, p_out, T)
+    return land_cfd.WindowCase.from_params(params)
 
 
 def _solve(params):

@@ -15,8 +15,10 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
 
-from . import oil as oil_props
+from . import land_cfd, oil as oil_props
 from .gas import R_AIR
 from .land_cfd import HALF_WIDTH, NX, NY, gas_viscosity
 from .land_oil import Drive, GasField, Land, far_field
@@ -58,10 +60,64 @@ def hybrid_field(land: Land, weights, predictor, gap_in, gap_out, Q_in, Q_out, Q
         return field, False
     qx_n, qy_n = predictor.predict(params)
     scale = Q_in / L
-    (idx, at_x), (cells, at_y) = _window(land, i_in)
-    field.qx[:, idx] = _bilinear(qx_n * scale, *at_x)  # qx at the x faces (rows' centres)
-    field.qy[1:-1, cells] = _bilinear(qy_n * scale, *at_y)  # qy at the interior y faces
+    # the window's inlet on the gap's centre (not the centre of a column, or of a
+    # window cell): the near-gap flow decides whether the oil beside the gap enters it
+    x_centre = _middle(land, gap_in) - land_cfd.inlet_offset(land_cfd.WindowCase.from_params(params))
+    (idx, at_x), (cells, at_y) = _window(land, round(x_centre / dx, 6))
+    far = GasField(field.qx[:, idx].copy(), field.qy[:, cells].copy())
+    qx = _bilinear(qx_n * scale, *at_x)  # qx at the x faces (rows' centres)
+    qy = far.qy.copy()
+    qy[1:-1] = _bilinear(qy_n * scale, *at_y)  # qy at the interior y faces
+    field.qx[:, idx], field.qy[:, cells] = _conserve(land, qx, qy, far)
     return field, True
+
+
+def _conserve(land: Land, qx, qy, far: GasField):
+    """The window's field, interpolated onto the land's grid, made to conserve mass there.
+
+    Interpolation from the predictor's coarser cells spreads the gap's sink or jet over
+    cells beside the gap, so the flow into and out of the gap's own cells was off by more
+    than half the gap's flow.  As the CFD's own projection step (Chorin; Sherman 1978,
+    J. Appl. Meteor. 17, 312-319, for a mass-consistent adjustment of an interpolated
+    field), the least change that restores every cell's balance is the gradient of a
+    potential with the channel depth as weight: q += -H grad(lambda), with
+    div(H grad lambda) the cells' imbalance against the pressure-driven field (which
+    conserves mass) over the same cells.  The window's outer faces keep that field's
+    flows, so the two models meet there exactly and the adjusted field is irrotational
+    apart from the predictor's own vortex."""
+    qx[:, [0, -1]] = far.qx[:, [0, -1]]
+    dx, dy = land.dx, land.dy
+    outflow = lambda a, b: (a[:, 1:] - a[:, :-1]) * dy + (b[1:] - b[:-1]) * dx
+    imbalance = outflow(far.qx, far.qy) - outflow(qx, qy)
+    lam = _projector(land, qx.shape[1] - 1)(imbalance.ravel()).reshape(imbalance.shape)
+    H_c, H_f = land.rows()
+    qx[:, 1:-1] -= H_c[:, None] * (lam[:, 1:] - lam[:, :-1]) / dx
+    qy[1:-1] -= H_f[1:-1, None] * (lam[1:] - lam[:-1]) / dy
+    return qx, qy
+
+
+@lru_cache(maxsize=16)
+def _projector(land: Land, m: int):
+    """Solver of div(H grad lambda) = r (outflow per cell) on ny x m cells with no flow
+    through the outer faces; lambda pinned in one cell (r sums to zero)."""
+    ny, dx, dy = land.ny, land.dx, land.dy
+    H_c, H_f = land.rows()
+    k = np.arange(ny * m).reshape(ny, m)
+    a, b, c = [k[:, :-1].ravel(), k[:-1].ravel()], [k[:, 1:].ravel(), k[1:].ravel()], [
+        np.repeat(H_c * dy / dx, m - 1), np.repeat(H_f[1:-1] * dx / dy, m)]
+    a, b, c = (np.concatenate(v) for v in (a, b, c))
+    A = sp.coo_matrix((np.concatenate([c, c, -c, -c]), (np.concatenate([a, b, a, b]),
+                                                        np.concatenate([a, b, b, a]))),
+                      shape=(ny * m, ny * m)).tolil()
+    A[0, :] = 0.0
+    A[0, 0] = 1.0
+    lu = spla.splu(A.tocsc())
+
+    def solve(r):
+        r = r.copy()
+        r[0] = 0.0
+        return lu.solve(r)
+    return solve
 
 
 class FieldMemo:
@@ -98,17 +154,26 @@ class FieldMemo:
         return {**self.__dict__, "_fields": OrderedDict()}
 
 
-@lru_cache(maxsize=64)
-def _window(land: Land, i_in: int):
-    """Where the window around column i_in meets the land grid: the x-face columns and
-    the cells strictly inside it, each with the bilinear weights from the predictor's
-    cell-centre grid (linear extrapolation at its edges), which depend on the grid only."""
+def _middle(land: Land, opening) -> float:
+    """Centre of an opening [m]: its columns' centres weighted by its width in each."""
+    cols, share, _ = opening.arrays
+    rel = (cols - opening.centre + land.nx // 2) % land.nx - land.nx // 2
+    return (opening.centre + 0.5 + float(share @ rel)) * land.dx
+
+
+@lru_cache(maxsize=256)
+def _window(land: Land, at: float):
+    """Where the window centred at ``at`` cells (x / dx) meets the land grid: the
+    x-face columns and the cells strictly inside it, each with the bilinear weights from
+    the predictor's cell-centre grid (linear extrapolation at its edges), which depend
+    on the grid only."""
     L, dx, dy = land.section.height, land.dx, land.dy
     Wh = HALF_WIDTH * L
     xw = -Wh + (np.arange(NX) + 0.5) * 2.0 * Wh / NX
     yw = (np.arange(NY) + 0.5) * L / NY
-    x_centre = (i_in + 0.5) * dx
-    half = int(Wh / dx) - 1
+    x_centre = at * dx
+    i_in = int(np.floor(at))
+    half = int(Wh / dx) - 2
     cols = np.arange(i_in - half + 1, i_in + half + 1)  # x faces strictly inside
     cells = np.arange(i_in - half + 1, i_in + half)
     X, Y = np.meshgrid(cols * dx - x_centre, (np.arange(land.ny) + 0.5) * dy)

@@ -79,6 +79,12 @@ class WindowCase:
     p_out: float
     T_gas: float = T_GAS
 
+    @classmethod
+    def from_params(cls, params) -> "WindowCase":
+        """The case of a predictor input vector (:meth:`params`)."""
+        L, c, ct, cb, w, s, g, T, p_in, p_out = (float(v) for v in params)
+        return cls(CrossSection(L, c, ct, cb), w, s, g, p_in, p_out, T)
+
     def params(self) -> np.ndarray:
         """The predictor's input vector (geometry, then physics, pressures last)."""
         s = self.section
@@ -159,9 +165,7 @@ def boundary_fluxes(case: WindowCase, Q_in: float):
     [m^2/s], balancing Q_in exactly.
     """
     dx, dy, H_c, H_f = _grid(case)
-    width = abs(Q_in) / (case.jet_velocity(H_f[0]) * H_f[0])  # >= the gap (choked: wider)
-    n_in = min(max(1, int(round(width / dx))), NX - 2)
-    i0 = NX // 2 - n_in // 2
+    i0, n_in = _inlet(case, Q_in)
     top = np.zeros(NX)
     top[i0:i0 + n_in] = Q_in / (n_in * dx)
     bottom = np.full(NX, case.groove_share * Q_in / (NX * dx))
@@ -170,6 +174,25 @@ def boundary_fluxes(case: WindowCase, Q_in: float):
     g /= g.sum() * dy
     left_share = 1.0 - case.groove_share - case.right_share
     return top, bottom, left_share * Q_in * g, case.right_share * Q_in * g
+
+
+def _inlet(case: WindowCase, Q_in: float):
+    """First cell and number of cells of the window's upper boundary the gap's flow
+    passes: as wide as the jet (a choked one wider than the gap), centred."""
+    dx, _, _, H_f = _grid(case)
+    width = abs(Q_in) / (case.jet_velocity(H_f[0]) * H_f[0])  # >= the gap (choked: wider)
+    n_in = min(max(1, int(round(width / dx))), NX - 2)
+    return NX // 2 - n_in // 2, n_in
+
+
+def inlet_offset(case: WindowCase) -> float:
+    """Where the middle of the gap's inlet lies, from the window's centre [m] (+x): half
+    a cell when the inlet covers an odd number of cells.  A field placed on a land puts
+    this point on the gap's centre, so the jet, and the sink of reverse flow, are where
+    the gap is."""
+    dx = _grid(case)[0]
+    i0, n_in = _inlet(case, case.inflow())
+    return (i0 + 0.5 * n_in - 0.5 * NX) * dx
 
 
 def solve_window(case: WindowCase, max_steps: int = 20000, tol: float = 2e-4) -> WindowFlow:
