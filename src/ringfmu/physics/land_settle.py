@@ -11,8 +11,8 @@ jets follows each cycle.  The fixed point of the exact cycle map Phi (one cycle 
    drives with the donor chosen by each drive's flow direction.  Away from the gaps the
    film barely moves within a cycle, so the model holds the slow modes of the true map.
    It is solved by pseudo-transient continuation (Kelley & Keyes, SIAM J. Numer. Anal.
-   35 (1998) 508: ``(J - I / tau) delta = -change``, tau growing as the residual falls,
-   switched evolution relaxation) with its sparse Jacobian; no exact cycle is run.
+   35 (1998) 508: ``(J - I / tau) delta = -change``) with its sparse Jacobian, tau
+   growing with each step that does not double the residual; no exact cycle is run.
 2. Exact cycles, each pair followed by a Newton step on the exact map with the averaged
    Jacobian, ``h <- Phi(h) + delta, (J(Phi(h)) - I / tau) delta = -(Phi(h) - h)``, until
    the state repeats.  Cells by the gap jets, which a frozen film cannot represent,
@@ -45,6 +45,12 @@ START_FILM = 1e-7
 #: a polishing step is taken back when the next cycles change the film GROWTH times as
 #: much as after the best step so far; tau then shrinks by SHRINK, else grows by GROW
 GROWTH, SHRINK, GROW = 1.5, 0.25, 2.0
+#: pseudo-time steps of the averaged model at most (it only starts the exact cycles);
+#: tau grows by PTC_GROW on each step taken
+PTC_STEPS, PTC_GROW = 60, 1.5
+#: the polishing steps' first pseudo-time step [cycles]: a step of the slow modes (the
+#: land's residence time is thousands of cycles), its fast modes left to the cycles
+POLISH_TAU = 1e3
 #: exact cycles between the polishing steps (the fast modes a step stirs relax in one)
 RELAX = 2
 #: share of a film beyond its full channel the averaged model spills per cycle: fast
@@ -169,19 +175,24 @@ def cycle(land, state, drives, dt):
 
 
 def _ptc(J_of, residual, h, tau, tol, max_iterations, scale):
-    """Pseudo-transient continuation to residual(h) = 0 (switched evolution relaxation:
-    tau grows as the summed |residual| falls); stops below tol."""
-    last = None
+    """Pseudo-transient continuation toward residual(h) = 0: a step is taken back, and
+    tau shortened by SHRINK, when it more than doubles the summed |residual|; else tau
+    grows by PTC_GROW (switched evolution relaxation lets tau grow only as the residual
+    falls, and a land filling from empty keeps its residual, the supply, for hundreds of
+    steps).  Stops below tol or after max_iterations steps."""
+    R = residual(h)
+    size = float(np.abs(R).sum())
     for _ in range(max_iterations):
-        R = residual(h)
-        size = float(np.abs(R).sum())
         if size <= tol:
             break
-        if last is not None:
-            tau = min(tau * min(max(last / size, 0.5), 4.0), TAU_MAX)
-        last = size
-        h = _step(J_of(h), R, h, tau, scale)
-    return h, tau
+        trial = _step(J_of(h), R, h, tau, scale)
+        R_trial = residual(trial)
+        size_trial = float(np.abs(R_trial).sum())
+        if size_trial > 2.0 * size:
+            tau *= SHRINK
+            continue
+        h, R, size, tau = trial, R_trial, size_trial, min(tau * PTC_GROW, TAU_MAX)
+    return h
 
 
 def _step(J, R, h, tau, scale):
@@ -208,8 +219,9 @@ def settle(land, state, drives, dt, tol=1e-3, max_iterations=400):
     supplied = model.supplied
     area = land.dx * land.dy
     scale = STEP_SCALE * model.H_c.min()
-    h, tau = _ptc(model.jacobian, model.change, state.h + START_FILM, TAU0,
-                  MODEL_TOL * supplied / area, max_iterations, scale)
+    h = _ptc(model.jacobian, model.change, state.h + START_FILM, TAU0,
+             MODEL_TOL * supplied / area, PTC_STEPS, scale)
+    tau = POLISH_TAU
     moved = float(h.sum() - state.h.sum()) * area
     state = replace(state, h=h, settled=state.settled + moved)
     n_cycles, it, best = 0, 0, None
