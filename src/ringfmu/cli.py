@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 import zipfile
 from pathlib import Path
 
@@ -10,6 +11,7 @@ from . import MODELS, SCENARIOS
 
 DEFAULT = SCENARIOS / "isuzu_4jj1_2000rpm.toml"
 ENGINE_SYSTEM = SCENARIOS / "engine_system_isuzu.toml"
+EQUILIBRIUM_CYCLES = 100  # at most, by default: the fast units repeat after about 6
 
 
 def _build(args):
@@ -70,6 +72,9 @@ def _simulate(args):
 
     out = Path(args.out or Path("results") / Path(args.scenario).stem)
     _check_outputs(out, args.save, args.save_every)  # before anything runs: nothing is lost at the end
+    if not 1e-8 <= args.tol <= 0.1:
+        raise ValueError(f"--tol {args.tol:g}: valid range [1e-8, 0.1], a relative change per cycle")
+    cycles = args.cycles or (EQUILIBRIUM_CYCLES if args.equilibrium else None)
     ensure_built(args.dest)
     sc = scenario.load(args.scenario, args.dest)
     # the master steps the system as an SSP: the same file other tools load
@@ -77,6 +82,8 @@ def _simulate(args):
     system = ssp.write_ssp(Path(args.dest) / f"{sc.path.stem}.ssp", {u: paths[u] for u in sc.units},
                            sc.connections, [sc])
     sc = run_scenario.from_ssp(sc, system)
+    if args.equilibrium:  # the slow units settle on a replayed cycle of the fast units
+        sc = replace(sc, replay=True)
     out.mkdir(parents=True, exist_ok=True)
     written = []
 
@@ -87,12 +94,12 @@ def _simulate(args):
         written.append(pack_report.plot_cycle(result, out / "cycle.png", title=sc.name))
         written.append(pack_report.plot_loc(table, out / "loc.png", title=sc.name))
 
-    result = cosim.run(sc, fmu_dir=args.dest, cycles=args.cycles, progress=not args.quiet,
+    result = cosim.run(sc, fmu_dir=args.dest, cycles=cycles, progress=not args.quiet,
                        save=args.save, resume=args.resume, save_every=args.save_every,
-                       on_result=write)
+                       on_result=write, equilibrium=args.tol if args.equilibrium else None)
     for cycle, text in result["events"]:
         print(f"  cycle {cycle}: {text}")
-    print(f"{sc.name}, last of {args.cycles or sc.cycles} cycles:")
+    print(f"{sc.name}, last of {len(result['cycles'])} cycles:")
     for line in pack_report.summary(result):
         print("  " + line)
     print("wrote " + ", ".join(map(str, written)) + (f" and the run's state {args.save}" if args.save else ""))
@@ -224,6 +231,14 @@ def main(argv=None) -> int:
     p.add_argument("--resume", default=None, help="continue a run saved with --save")
     p.add_argument("--save-every", type=int, default=None, metavar="N",
                    help="with --save: also write the state every N cycles (a kill loses at most N)")
+    p.add_argument("--equilibrium", action="store_true",
+                   help="run to the periodic state of the slow units (second-land oil, liner "
+                        "vapour) and its LOC by mechanism, in at most --cycles (default 100); "
+                        "the fast units' periodic cycle is replayed to them")
+    p.add_argument("--tol", type=float, default=1e-3,
+                   help="with --equilibrium: a cycle changes the land's oil by at most this share "
+                        "of its supply, and the LOC by mechanism by this share of the total "
+                        "(default 1e-3)")
     p.set_defaults(func=_simulate)
     p = command("sweep", help="LOC range over ring-gap arrangements (seed 000 §4.4), on Dask")
     p.add_argument("scenario", help="scenario TOML file")

@@ -30,7 +30,7 @@ from .execution import Execution, Unit, _open, fmu_paths, prepare  # noqa: F401 
 from .observers import CycleStatistics, UnitRecorder
 from .recording import Recording, averaged, merged  # noqa: F401 (the master's API)
 from .scenario import Scenario
-from .strategies import MultiRate, PeriodicReplay
+from .strategies import Equilibrium, MultiRate, PeriodicReplay
 
 
 @dataclass
@@ -62,6 +62,7 @@ class MasterState:
     cycle_seconds: list = field(default_factory=list)  # wall time of each cycle [s]
     clock: float | None = None
     last_recorded: list | None = None  # the last complete one
+    settle_cycle: int | None = None  # cycle at whose end the slow units were told to settle
 
 
 SAVE_FORMAT = 1
@@ -103,11 +104,13 @@ class Master:
     """The units of a scenario, their coupling and the stepping rules."""
 
     def __init__(self, scenario: Scenario, fmu_dir="fmus", opener=None, driver: Recording | None = None,
-                 record=(), paths=None, record_whole=False):
+                 record=(), paths=None, record_whole=False, equilibrium=None):
         """``driver``: a recording of units that are not stepped; their outputs are
         replayed to the scenario's units step by step (a subsystem run in the periodic
         state of the rest, or in a recorded run of them).  ``record``: units whose last
-        complete cycle is kept, or with ``record_whole`` every step from initialization."""
+        complete cycle is kept, or with ``record_whole`` every step from initialization.
+        ``equilibrium``: a tolerance to run to the slow units' periodic state
+        (:class:`~.strategies.Equilibrium`), None for a run of so many cycles."""
         self.sc = scenario
         self.driver = driver
         if driver is not None and abs(driver.step_deg - scenario.step_deg) > 1e-12:
@@ -129,6 +132,8 @@ class Master:
         self.recorder = UnitRecorder(record, record_whole, self.ex.keys, scenario.step_deg)
         self.replay = PeriodicReplay(self, scenario.replay, scenario.periodic_tol,
                                      scenario.check_every)
+        self.equilibrium = Equilibrium(self, equilibrium is not None, equilibrium or 0.0,
+                                       scenario.report.get("loc", {}).values())
         self.state = MasterState()
         self._digest = None
 
@@ -173,6 +178,7 @@ class Master:
         self.stats.end_of_cycle(st)
         self.recorder.end_of_cycle(st)
         self.replay.end_of_cycle(st)
+        self.equilibrium.end_of_cycle(st)
 
     # --- save and resume ---------------------------------------------------------------
     def digest(self) -> dict:
@@ -223,7 +229,7 @@ class Master:
 
 def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=None, resume=None,
         trace_cycles=None, opener=None, driver=None, record=(), paths=None, record_whole=False,
-        save_every=None, on_result=None, until=None):
+        save_every=None, on_result=None, until=None, equilibrium=None):
     """Step the scenario's units for ``cycles`` engine cycles (or fewer, see ``until``).
 
     Parameters
@@ -240,6 +246,9 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
         ``cycles``.
     resume : path, optional
         Continue a saved run of the same scenario up to ``cycles``.
+    equilibrium : float, optional
+        Run to the slow units' periodic state instead, within this tolerance, in at most
+        ``cycles`` (:class:`~.strategies.Equilibrium`); ValueError when not reached.
     trace_cycles : int, optional
         Keep crank-angle traces of the last so many cycles (default: all when the run has
         at most 4 cycles, else the last 2).
@@ -257,7 +266,7 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
     """
     cycles = scenario.cycles if cycles is None else cycles
     trace_cycles = (cycles if cycles <= 4 else 2) if trace_cycles is None else trace_cycles
-    master = Master(scenario, fmu_dir, opener, driver, record, paths, record_whole)
+    master = Master(scenario, fmu_dir, opener, driver, record, paths, record_whole, equilibrium)
     ctrl_c = _CtrlC()
     try:
         ctrl_c.__enter__()
@@ -279,13 +288,16 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
             if ctrl_c.pressed:  # stopped between two steps, where the state is whole
                 raise _BetweenSteps
             done = st.cycle
-            if (master.can_replay_cycle()
+            # a run to equilibrium traces the cycles after the settle (its last ones)
+            settled = equilibrium is not None and st.settle_cycle is not None
+            if (master.can_replay_cycle() and not settled
                     and st.step + master.steps_per_cycle <= max(first_traced, 0)):
                 master.replay_cycle()
             else:
                 master.advance()
-            if st.step > first_traced:
+            if st.step > first_traced or settled:
                 st.traces.append((st.step * master.h, dict(st.latest)))
+                del st.traces[:-trace_cycles * master.steps_per_cycle - 1]
             if st.cycle > done:
                 bar.update(1)
                 bar.set_postfix(_progress(st, master.h * master.steps_per_cycle,
@@ -294,6 +306,10 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
                     master.save(save)
                 if until and until(st.cycle, [{f"{u}.{o}": v for (u, o), v in row.items()}
                                               for row in st.rows[-3:]]):
+                    break
+                if master.equilibrium.reached(st):
+                    st.events.append((st.cycle, "equilibrium: LOC by mechanism repeats within "
+                                                f"{equilibrium:g}"))
                     break
         bar.close()
         result = _result(master)
@@ -306,6 +322,12 @@ def run(scenario: Scenario, fmu_dir="fmus", cycles=None, progress=True, save=Non
                 master.save(save)
         for u in master.units:
             u.fmu.terminate()
+        if equilibrium is not None and not master.equilibrium.reached(st):
+            when = ("the slow units settled at cycle " + str(st.settle_cycle + 1)
+                    if st.settle_cycle is not None else "the fast units never repeated, replay "
+                    "did not start")
+            raise ValueError(f"--equilibrium: no periodic state within {cycles} cycles ({when}); "
+                             f"the cycles run are written; valid: more --cycles")
     except KeyboardInterrupt as err:
         ctrl_c.__exit__()
         if save and isinstance(err, _BetweenSteps):  # the state is whole: keep it

@@ -182,3 +182,55 @@ def cycle_difference(a, b, keys, index):
         scale = max(np.abs(x).max(), np.abs(y).max(), 1e-300)
         worst = max(worst, float(np.sqrt(np.mean((x - y) ** 2)) / scale))
     return worst
+
+
+class Equilibrium:
+    """``simulate --equilibrium``: the periodic state of the slow units without replaying
+    the thousands of cycles their oil takes to settle.
+
+    Once the fast units repeat (replay is on) and the slow units have stepped one whole
+    replayed cycle, every unit that declares a Boolean input ``settle`` sees it rise at the
+    next cycle's start: the unit solves for its own periodic state under the inputs of its
+    last cycle (its modelDescription says so; the master knows nothing else of it).  The
+    run then stops at the end of the first cycle after which the watched per-cycle means
+    (the LOC by mechanism) repeat the cycle before within ``tol`` of their total.
+    """
+
+    def __init__(self, master, on: bool, tol: float, watched):
+        self.on, self.tol, self.watched = on, tol, [tuple(k.split(".", 1)) for k in watched]
+        self.units = [u for u in master.units
+                      if getattr(u.variables.get("settle"), "causality", None) == "input"
+                      and u.variables["settle"].type == "Boolean"]
+        if on and not self.units:
+            raise ValueError("--equilibrium: no unit of the scenario declares a Boolean input "
+                             "settle (OilTransport does)")
+        if on and not master.replay.on:
+            raise ValueError("--equilibrium needs replay = true in [run] and slow units: the "
+                             "slow units settle on a replayed cycle of the fast units")
+        for u in self.units if on else ():  # their own stop (in initialization mode)
+            if "settle_tol" in u.variables:
+                u.fmu.setReal([u.variables["settle_tol"].valueReference], [tol])
+
+    def end_of_cycle(self, st):
+        if not self.on:
+            return
+        if st.settle_cycle is None and st.replaying and st.since_check >= 1:
+            self._set(True)
+            st.settle_cycle = st.cycle
+            st.events.append((st.cycle, "equilibrium: the slow units settle on the replayed "
+                                        "cycle (" + ", ".join(u.name for u in self.units) + ")"))
+        elif st.settle_cycle is not None and st.cycle == st.settle_cycle + 1:
+            self._set(False)
+
+    def _set(self, value: bool):
+        for u in self.units:
+            u.fmu.setBoolean([u.variables["settle"].valueReference], [value])
+
+    def reached(self, st) -> bool:
+        """Two whole cycles after the settle whose watched means agree within tol."""
+        if not self.on or st.settle_cycle is None or st.cycle < st.settle_cycle + 2:
+            return False
+        a, b = st.rows[-2], st.rows[-1]
+        total = sum(abs(b.get(k, 0.0)) for k in self.watched)
+        return all(abs(b.get(k, 0.0) - a.get(k, 0.0)) <= self.tol * total + 1e-300
+                   for k in self.watched)

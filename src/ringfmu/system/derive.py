@@ -88,7 +88,9 @@ def oil_transport(d: Description) -> dict:
             "clearance2": d["groove2"]["width"] - d["ring2"]["height"], **_oil(d),
             # the land's gaps and the streak's supply sit where the rings' gaps are
             "phi_gap1": d["gaps"]["ring1"], "phi_gap2": d["gaps"]["ring2"],
-            "phi_supply": d["gaps"]["ring3"]}
+            "phi_supply": d["gaps"]["ring3"],
+            # a settle takes the inputs of the last cycle at the engine's speed
+            "omega": d["engine"]["speed"]}
 
 
 def liner_vaporization(d: Description) -> dict:

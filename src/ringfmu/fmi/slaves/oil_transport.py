@@ -13,6 +13,7 @@ chamfers, 460 K), the top ring's hot end gap 0.45 mm, the gap positions of RingD
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -58,6 +59,9 @@ def _interface():
         parameter("ny", 12, None, "Cells along the land", min=2, max=200),
         parameter("use_predictor", True, None, "Use the trained flow field around the top "
                   "ring gap (else the pressure-driven model everywhere)"),
+        parameter("settle_tol", 1e-3, None, "A settle (input settle) stops when one cycle changes "
+                  "the land's oil by at most this share of its supply and the film by this share "
+                  "of itself", min=1e-8, max=0.1),
     )
     flow = dict(min=-1.0, max=1.0)
     ins = (
@@ -91,6 +95,10 @@ def _interface():
                display_unit="mm", min=0.0, max=2e-3),
         input_("T_oil", 460.0, "K", "Oil (piston land) temperature", display_unit="degC",
                min=250.0, max=700.0),
+        input_("omega", 2000.0 * math.pi / 30.0, "rad/s", "Engine speed (a settle takes the "
+               "inputs of the last 4 pi / omega)", display_unit="rpm", min=1.0, max=2000.0),
+        input_("settle", False, None, "On its rising edge the land takes the periodic state of "
+               "the inputs of its last engine cycle (physics.land_settle), booked in m_settled"),
     )
     outs = (
         output("m_oil_land2", "kg", "Oil on the second land", display_unit="g"),
@@ -102,8 +110,11 @@ def _interface():
         output("m_loc", "kg", "Oil carried up through the top ring gap since t = 0", display_unit="g"),
         output("m_released", "kg", "Oil released to the lower region since t = 0", display_unit="g"),
         output("m_supplied", "kg", "Oil supplied to the land since t = 0", display_unit="g"),
-        output("m_balance", "kg", "Land + LOC + released - supplied - initial (zero)",
+        output("m_balance", "kg", "Land + LOC + released - supplied - initial - settled (zero)",
                display_unit="g"),
+        output("m_settled", "kg", "Oil the settles put onto the land (in m_balance)",
+               display_unit="g"),
+        output("settle_cycles", None, "Exact cycles the last settle ran"),
         output("residence_time", "s", "Oil on the land over the mean supply rate (seed 000 §4.3)"),
         output("h_max", "m", "Thickest film on the land", display_unit="um"),
         output("h_mean", "m", "Mean film on the land", display_unit="um"),
@@ -163,13 +174,27 @@ class OilTransport(RingSlave):
         self.oil = make_oil(self)
         self.film = land_oil.initial_state(self.land, self.h_land_initial)
         self._used = False
+        self._record, self._settle_before, self._settle_cycles = [], False, 0
         edges = np.linspace(0, self.land.nx, N_SECTORS + 1).round().astype(int)
         self._sectors = edges[:-1], np.diff(edges)
 
-    def step(self, t, h):
+    #: the inputs a step's drive is made of, recorded over the last cycle for a settle
+    DRIVE_INPUTS = ("mdot_gap1", "mdot_gap2", "mdot_lower1", "mdot_upper2", "p_crown", "p_land2",
+                    "T_gas_land2", "a_p", "mdot_supply", "mdot_supply_streak", "phi_supply",
+                    "phi_gap1", "phi_gap2", "lift2", "T_oil")
+
+    def _drive(self, values):
+        v = dict(zip(self.DRIVE_INPUTS, values))
         x = lambda phi: phi / 360.0 * self.land.circumference
-        flows = hybrid_flow.LandFlows(self.mdot_gap1, self.mdot_gap2, self.mdot_lower1,
-                                      self.mdot_upper2, self.p_crown, self.p_land2, self.T_gas_land2)
+        flows = hybrid_flow.LandFlows(*(v[k] for k in self.DRIVE_INPUTS[:7]))
+        return hybrid_flow.drive_for(
+            self.land, self.weights, self.predictor, flows, self.oil, v["T_oil"], v["a_p"],
+            v["mdot_supply"], x(v["phi_supply"]), x(v["phi_gap1"]), x(v["phi_gap2"]),
+            (self.gap_width1, self.gap_width2, self.streak_width),
+            1.0 - v["lift2"] / self.clearance2, self.fields,
+            min(v["mdot_supply_streak"], v["mdot_supply"]))
+
+    def step(self, t, h):
         if self.mdot_supply_streak > self.mdot_supply * (1.0 + 1e-9) + 1e-30:
             raise FmiError(f"mdot_supply_streak = {self.mdot_supply_streak:g} kg/s exceeds "
                            f"mdot_supply = {self.mdot_supply:g} kg/s, of which it is a part; valid "
@@ -177,17 +202,49 @@ class OilTransport(RingSlave):
         if self.lift2 > self.clearance2 * (1.0 + 1e-9):
             raise FmiError(f"lift2 = {self.lift2:g} m exceeds clearance2 = {self.clearance2:g} m; "
                            f"valid range [0, {self.clearance2:g}] m")
-        drive, used = hybrid_flow.drive_for(
-            self.land, self.weights, self.predictor, flows, self.oil, self.T_oil, self.a_p,
-            self.mdot_supply, x(self.phi_supply), x(self.phi_gap1), x(self.phi_gap2),
-            (self.gap_width1, self.gap_width2, self.streak_width),
-            1.0 - self.lift2 / self.clearance2, self.fields,
-            min(self.mdot_supply_streak, self.mdot_supply))
+        if self.settle and not self._settle_before:
+            self._settle(t)
+        self._settle_before = bool(self.settle)
+        values = tuple(float(getattr(self, k)) for k in self.DRIVE_INPUTS)
+        drive, used = self._drive(values)
         try:
             self.film = land_oil.step(self.land, self.film, drive, h)
         except ValueError as err:
             raise FmiError(f"oil transport at t = {t + h:g} s: {err}") from err
         self._used = used
+        self._record.append((h, values))
+        period, kept = 4.0 * math.pi / self.omega, 0.0
+        for n, (dt, _) in enumerate(reversed(self._record)):  # keep one cycle
+            kept += dt
+            if kept >= period * (1.0 - 1e-9):
+                del self._record[:len(self._record) - n - 1]
+                break
+
+    def _settle(self, t):
+        """The land's periodic state under the inputs of the last cycle (4 pi / omega)."""
+        from ...physics import land_settle
+
+        period = 4.0 * math.pi / self.omega
+        recorded = sum(dt for dt, _ in self._record)
+        if recorded < period * (1.0 - 1e-6):
+            raise FmiError(f"settle at t = {t:g} s: the unit has stepped {recorded:g} s of the "
+                           f"engine cycle it settles over, 4 pi / omega = {period:g} s; valid: a "
+                           f"rising edge after at least one whole cycle")
+        drives = [self._drive(values)[0] for _, values in self._record]
+        try:
+            state, report = land_settle.settle(self.land, self.film, drives,
+                                               [dt for dt, _ in self._record], self.settle_tol)
+        except ValueError as err:
+            raise FmiError(f"settle at t = {t:g} s: {err}") from err
+        if not report.converged:
+            raise FmiError(f"settle at t = {t:g} s: the land's oil did not repeat within settle_tol "
+                           f"= {self.settle_tol:g} after {report.cycles} cycles (change of its oil "
+                           f"{report.imbalance:.3g} of the supply, of its film {report.repeat:.3g});"
+                           f" valid: inputs that repeat each cycle, or a larger settle_tol")
+        # the film of the periodic state; what passed in the solve's cycles is not this run's
+        added = land_oil.volume(self.land, state) - land_oil.volume(self.land, self.film)
+        self.film = replace(self.film, h=state.h, settled=self.film.settled + added)
+        self._settle_cycles = report.cycles
 
     def compute_outputs(self):
         rho = self.oil.rho0
@@ -203,6 +260,7 @@ class OilTransport(RingSlave):
         self.m_loc, self.m_supplied = f.loc * rho, f.supplied * rho
         self.m_released = (f.released_gap + f.released_groove) * rho
         self.m_balance = land_oil.balance(self.land, f, volume) * rho
+        self.m_settled, self.settle_cycles = f.settled * rho, float(self._settle_cycles)
         mean_supply = self.m_supplied / f.time if f.time > 0 else 0.0
         self.residence_time = self.m_oil_land2 / mean_supply if mean_supply > 0 else 0.0
         self.h_max, self.h_mean = top, total / f.h.size

@@ -1,0 +1,87 @@
+"""`simulate --equilibrium`: the slow units' periodic state through FMI, against
+brute-force replay of the same periodic cycle."""
+from dataclasses import replace
+from pathlib import Path
+
+import pytest
+from fmpy.fmi1 import FMICallException
+
+from ringfmu.master import cosim
+from ringfmu.system import scenario
+
+from tests.fmi.host import Host
+
+DEFAULT = Path(__file__).resolve().parents[2] / "scenarios" / "isuzu_4jj1_2000rpm.toml"
+UNITS = ["CrankKinematics", "EngineCycle", "GasNetwork", "OilTransport", "LinerVaporization"]
+TOL = 1e-3
+CYCLE = 0.06  # [s] at 2000 rpm
+
+
+def _scenario(fmu_dir, **starts):
+    """A coarse land (240 x 8 cells) supplied with 7.2 g/h 5 deg beside the top ring gap
+    (so some of it leaves as LOC), at 2 deg steps."""
+    sc = scenario.load(DEFAULT, fmu_dir)
+    values = {u: dict(sc.start_values.get(u, {})) for u in UNITS}
+    values["OilTransport"].update(mdot_supply=2e-6, phi_supply=5.0, nx=240, ny=8, **starts)
+    return replace(sc, units=UNITS, start_values=values, step_deg=2.0, slow_step_deg=2.0,
+                   replay=True)
+
+
+def _land(result, row=-1):
+    c = result["cycles"][row]
+    return {k: c[f"OilTransport.{k}"] for k in ("m_oil_land2@end", "mdot_supplied", "mdot_release",
+                                                 "mdot_loc_gap1", "m_balance@end", "m_settled@end")}
+
+
+@pytest.fixture(scope="module")
+def settled(fmu_dir):
+    return cosim.run(_scenario(fmu_dir), fmu_dir=fmu_dir, cycles=40, progress=False,
+                     equilibrium=TOL)
+
+
+def test_the_run_stops_in_the_periodic_state_with_the_oil_booked(settled):
+    """Within a dozen cycles the land passes on what it gets (periodic), where as many
+    stepped cycles still keep most of the supply; the settled oil is in the balance."""
+    texts = [t for _, t in settled["events"]]
+    assert texts[0].startswith("replay") and texts[-1].startswith("equilibrium: LOC")
+    assert len(settled["cycles"]) < 12
+    land = _land(settled)
+    out = land["mdot_release"] + land["mdot_loc_gap1"]
+    assert out == pytest.approx(land["mdot_supplied"], rel=5 * TOL)
+    assert land["mdot_loc_gap1"] > 1e-3 * land["mdot_supplied"]  # LOC compared, not zeros
+    assert land["m_settled@end"] > 0.5 * land["m_oil_land2@end"]
+    assert abs(land["m_balance@end"]) < 1e-12 * land["m_oil_land2@end"]
+
+
+@pytest.mark.slow
+def test_the_periodic_state_is_what_brute_force_replay_reaches(fmu_dir, settled):
+    """Replay from a dry land until a cycle changes its oil by < TOL of the supply
+    (about 300 cycles): oil on the land and LOC within 1 %."""
+    def steady(n, rows):
+        return n > 3 and abs(rows[-1]["OilTransport.m_oil_land2@end"]
+                             - rows[-2]["OilTransport.m_oil_land2@end"]) < TOL * 2e-6 * CYCLE
+
+    brute = cosim.run(_scenario(fmu_dir), fmu_dir=fmu_dir, cycles=3000, progress=False,
+                      trace_cycles=1, until=steady)
+    assert len(brute["cycles"]) > 10 * len(settled["cycles"])
+    mine, theirs = _land(settled), _land(brute)
+    for key in ("m_oil_land2@end", "mdot_loc_gap1", "mdot_release"):
+        assert mine[key] == pytest.approx(theirs[key], rel=0.01), key
+
+
+def test_a_settle_before_a_whole_cycle_is_refused_in_one_line(fmu_dir, tmp_path):
+    """The unit settles on its last cycle of inputs: before it has one, fmi2Error naming
+    what it has and what it needs, and the land it had is kept."""
+    host = Host(Path(fmu_dir) / "OilTransport.fmu", tmp_path).initialize(mdot_supply=2e-6, nx=240,
+                                                                          ny=8)
+    try:
+        host.fmu.doStep(0.0, CYCLE / 4)
+        before = host.get("m_oil_land2")
+        host.set(settle=True)
+        with pytest.raises(FMICallException):
+            host.fmu.doStep(CYCLE / 4, CYCLE / 4)
+        assert any("settle at t = 0.015 s" in m and "whole cycle" in m for m in host.errors()), (
+            host.errors())
+        assert host.get("m_oil_land2") == before > 0.0
+    finally:
+        host.close()
