@@ -39,3 +39,11 @@ def test_bench_sweep_runs():
 def test_bench_land_settle_runs():
     out = _run("bench_land_settle.py", "--step", "4", "--replay-cycles", "3")
     assert "ratio settle / one replayed cycle" in out and "converged True" in out
+
+
+@pytest.mark.slow
+def test_bench_equilibrium_runs(fmu_dir):
+    out = _run("bench_equilibrium.py", "--scenario", str(BENCH.parent / "scenarios" /
+                                                         "isuzu_4jj1_2000rpm.toml"),
+               "--max-cycles", "8", fmus=fmu_dir)
+    assert "stepped cycles" in out and "brute force / equilibrium" in out
