@@ -72,8 +72,11 @@ def _simulate(args):
 
     out = Path(args.out or Path("results") / Path(args.scenario).stem)
     _check_outputs(out, args.save, args.save_every)  # before anything runs: nothing is lost at the end
-    if not 1e-8 <= args.tol <= 0.1:
-        raise ValueError(f"--tol {args.tol:g}: valid range [1e-8, 0.1], a relative change per cycle")
+    if args.tol is not None and not args.equilibrium:
+        raise ValueError(f"--tol {args.tol:g} is the tolerance of --equilibrium; add --equilibrium")
+    tol = 1e-3 if args.tol is None else args.tol
+    if not 1e-8 <= tol <= 0.1:
+        raise ValueError(f"--tol {tol:g}: valid range [1e-8, 0.1], a relative change per cycle")
     cycles = args.cycles or (EQUILIBRIUM_CYCLES if args.equilibrium else None)
     ensure_built(args.dest)
     sc = scenario.load(args.scenario, args.dest)
@@ -96,7 +99,7 @@ def _simulate(args):
 
     result = cosim.run(sc, fmu_dir=args.dest, cycles=cycles, progress=not args.quiet,
                        save=args.save, resume=args.resume, save_every=args.save_every,
-                       on_result=write, equilibrium=args.tol if args.equilibrium else None)
+                       on_result=write, equilibrium=tol if args.equilibrium else None)
     for cycle, text in result["events"]:
         print(f"  cycle {cycle}: {text}")
     print(f"{sc.name}, last of {len(result['cycles'])} cycles:")
@@ -235,7 +238,7 @@ def main(argv=None) -> int:
                    help="run to the periodic state of the slow units (second-land oil, liner "
                         "vapour) and its LOC by mechanism, in at most --cycles (default 100); "
                         "the fast units' periodic cycle is replayed to them")
-    p.add_argument("--tol", type=float, default=1e-3,
+    p.add_argument("--tol", type=float, default=None,
                    help="with --equilibrium: a cycle changes the land's oil by at most this share "
                         "of its supply, and the LOC by mechanism by this share of the total "
                         "(default 1e-3)")

@@ -85,3 +85,17 @@ def test_a_settle_before_a_whole_cycle_is_refused_in_one_line(fmu_dir, tmp_path)
         assert host.get("m_oil_land2") == before > 0.0
     finally:
         host.close()
+
+
+@pytest.mark.parametrize("args, text", [
+    (["--tol", "1e-4"], "--tol 0.0001 is the tolerance of --equilibrium; add --equilibrium"),
+    (["--equilibrium", "--tol", "0.5"], "--tol 0.5: valid range [1e-8, 0.1]")])
+def test_the_command_line_refuses_a_tolerance_it_would_not_use(fmu_dir, tmp_path, capsys, args,
+                                                               text):
+    from ringfmu.cli import main
+
+    code = main(["--dest", str(fmu_dir), "simulate", str(DEFAULT), "--quiet",
+                 "--out", str(tmp_path / "out"), *args])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and len(err) == 1 and text in err[0], err
+    assert not (tmp_path / "out").exists()  # nothing ran
