@@ -66,12 +66,15 @@ def measure(path, fmus, tol, max_cycles, slow_step):
     print(f"  brute force: {n_bf} cycles, {t_bf:.1f} s" + ("" if reached else
           " (not settled: a lower bound)") + f"; ratio brute force / equilibrium "
           f"{t_bf / t_eq:.1f}{'' if reached else ' or more'}")
-    for label, key, scale, unit in (("land oil", OIL, 1e6, "mg"), ("LOC via the top ring gap", LOC,
-                                                                     3.6e6, "g/h")):
-        ref = b[key]
-        rel = abs(a[key] - ref) / abs(ref) if ref else 0.0
+    # a rate is compared to the larger of the two, or to 1e-6 of the supply when both are
+    # nothing (the default scenario passes no oil up the gap)
+    for label, key, scale, unit, floor in (("land oil", OIL, 1e6, "mg", 0.0),
+                                           ("LOC via the top ring gap", LOC, 3.6e6, "g/h",
+                                            1e-6 * b[SUPPLY])):
+        ref = max(abs(a[key]), abs(b[key]), floor)
+        rel = abs(a[key] - b[key]) / ref if ref else 0.0
         print(f"  {label}: equilibrium {a[key] * scale:.5g} {unit}, brute force "
-              f"{ref * scale:.5g} {unit}, relative difference {rel:.2e}")
+              f"{b[key] * scale:.5g} {unit}, relative difference {rel:.2e}")
 
 
 def main():
