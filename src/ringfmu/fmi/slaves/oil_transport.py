@@ -174,7 +174,7 @@ class OilTransport(RingSlave):
         self.oil = make_oil(self)
         self.film = land_oil.initial_state(self.land, self.h_land_initial)
         self._used = False
-        self._record, self._settle_before, self._settle_cycles = [], False, 0
+        self._record, self._recorded, self._settle_before, self._settle_cycles = [], 0.0, False, 0
         edges = np.linspace(0, self.land.nx, N_SECTORS + 1).round().astype(int)
         self._sectors = edges[:-1], np.diff(edges)
 
@@ -212,20 +212,18 @@ class OilTransport(RingSlave):
         except ValueError as err:
             raise FmiError(f"oil transport at t = {t + h:g} s: {err}") from err
         self._used = used
-        self._record.append((h, values))
-        period, kept = 4.0 * math.pi / self.omega, 0.0
-        for n, (dt, _) in enumerate(reversed(self._record)):  # keep one cycle
-            kept += dt
-            if kept >= period * (1.0 - 1e-9):
-                del self._record[:len(self._record) - n - 1]
-                break
+        self._record.append((h, values))  # keep the last whole cycle
+        self._recorded += h
+        period = 4.0 * math.pi / self.omega
+        while self._recorded - self._record[0][0] >= period * (1.0 - 1e-9):
+            self._recorded -= self._record.pop(0)[0]
 
     def _settle(self, t):
         """The land's periodic state under the inputs of the last cycle (4 pi / omega)."""
         from ...physics import land_settle
 
         period = 4.0 * math.pi / self.omega
-        recorded = sum(dt for dt, _ in self._record)
+        recorded = self._recorded
         if recorded < period * (1.0 - 1e-6):
             raise FmiError(f"settle at t = {t:g} s: the unit has stepped {recorded:g} s of the "
                            f"engine cycle it settles over, 4 pi / omega = {period:g} s; valid: a "
