@@ -207,8 +207,10 @@ def _step(J, R, h, tau, scale):
 
 def settle(land, state, drives, dt, tol=1e-3, max_iterations=400):
     """The periodic state of the film under the repeating ``drives`` (each lasting dt, a
-    number or one per drive), from ``state``: stops when one exact cycle changes the land's oil by at most ``tol``
-    of its supply and the film by at most ``tol`` of itself (sum |dh| / sum h).
+    number or one per drive), from ``state``: stops when one exact cycle changes the
+    land's oil by at most ``tol`` of its supply and the film by at most ``tol`` of itself
+    (sum |dh| / sum h), or after ``max_iterations`` polishing steps (the averaged model
+    takes at most PTC_STEPS).
 
     First the cycle-averaged model's own steady state (:func:`_ptc`, no exact cycle),
     then exact cycles, each pair followed by a Newton step on the exact map with the
