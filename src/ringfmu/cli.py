@@ -120,6 +120,9 @@ def _sweep(args):
     if args.max_cycles is not None and args.max_cycles < 3:
         raise ValueError(f"--max-cycles {args.max_cycles}: at least 3 cycles are needed to see "
                          f"the rates repeat")
+    if args.transport_cycles < 3:
+        raise ValueError(f"--transport-cycles {args.transport_cycles}: at least 3 cycles are "
+                         f"needed (one to record the land's inputs, two to see it settled)")
     if args.transport_cells != 0 and not 24 <= args.transport_cells <= 20000:
         raise ValueError(f"--transport-cells {args.transport_cells}: valid 0 (the unit's own "
                          f"grid) or 24 to 20000")
@@ -257,7 +260,10 @@ def main(argv=None) -> int:
                         "to cycle (default 0.01)")
     p.add_argument("--threshold", type=float, default=1.0,
                    help="oil onto the second land [g/h] above which the oil transport is run")
-    p.add_argument("--transport-cycles", type=int, default=200)
+    p.add_argument("--transport-cycles", type=int, default=200,
+                   help="most cycles of the oil transport: one records its inputs, the land "
+                        "then solves for its periodic state, which two more must repeat "
+                        "within 1e-3 (default 200)")
     p.add_argument("--transport-cells", type=int, default=600,
                    help="cells around the second land in the oil transport (default 600, "
                         "coarser than the gaps: reverse-flow LOC low by up to 2/3, see "

@@ -15,7 +15,7 @@ from ringfmu.system import scenario
 DEFAULT = scenario.Path(__file__).resolve().parents[2] / "scenarios" / "isuzu_4jj1_2000rpm.toml"
 # coarse, so that the tests run in seconds; every stage runs (threshold 0)
 SETTINGS = stages.Settings(step_deg=8.0, min_cycles=1, max_cycles=1, threshold=0.0,
-                           transport_cycles=1, transport_step_deg=8.0)
+                           transport_cycles=3, transport_step_deg=8.0)
 ARRS = [arrangements.Arrangement(0.0, a, b) for a, b in ((120, 240), (120, 122), (0, 0), (240, 2))]
 
 
@@ -67,6 +67,17 @@ def test_gap_arrangement_changes_the_streak_scraping(serial, sc):
     assert 0.0 < vap["min [g/h]"] < vap["max [g/h]"]
     assert table["total"]["max [g/h]"] == pytest.approx(
         max(r["up_scraping"] + r["reverse_flow"] for r in res["rows"]) * stages.G_PER_H + vap["max [g/h]"])
+
+
+def test_oil_transport_reports_the_settled_land(serial):
+    """Stage C gives the land's periodic state, not a land filling from empty: within
+    three cycles (one recorded, the settle, two to check) the oil put onto the second land
+    leaves it again, by the drain and up the top ring gap, to the settle's tolerance."""
+    _, res = serial
+    for r in res["rows"]:
+        assert r["transport_cycles"] <= SETTINGS.transport_cycles and r["settle_cycles"] > 0
+        balance = r["to_land2"] - r["released"] - r["reverse_flow"]
+        assert abs(balance) <= 2.0 * SETTINGS.transport_tol * r["to_land2"], r["key"]
 
 
 def test_base_track_once_plus_streak_equals_both_tracks_together_when_periodic(sc):
@@ -161,7 +172,7 @@ def test_a_failed_oil_transport_keeps_the_scraping_of_its_arrangement(tmp_path, 
     total) is unknown, and it counts as failed."""
     from dataclasses import replace
 
-    settings = stages.Settings(step_deg=2.0, min_cycles=1, max_cycles=1, transport_cycles=1,
+    settings = stages.Settings(step_deg=2.0, min_cycles=1, max_cycles=1, transport_cycles=3,
                                transport_step_deg=2.0)
     tight = dict(sc.start_values["OilTransport"], chamfer_top=3e-3, chamfer_bottom=3e-3)
     sc = replace(sc, start_values={**sc.start_values, "OilTransport": tight})

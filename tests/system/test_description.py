@@ -181,6 +181,7 @@ def test_build_takes_dest_after_the_subcommand(tmp_path, capsys):
     (["sweep", str(DEFAULT), "--max-cycles", "0"], "--max-cycles 0: at least 3 cycles"),
     (["sweep", str(DEFAULT), "--tol", "2"], "--tol 2: valid range (0, 1)"),
     (["sweep", str(DEFAULT), "--transport-cells", "5"], "--transport-cells 5: valid 0"),
+    (["sweep", str(DEFAULT), "--transport-cycles", "2"], "--transport-cycles 2: at least 3 cycles"),
     (["sweep", str(DEFAULT), "--scheduler", "tcp://127.0.0.1:9"], "--scheduler tcp://127.0.0.1:9: no Dask scheduler answers"),
     (["validate", str(DEFAULT)], "isuzu_4jj1_2000rpm.toml: not an FMU"),
     (["simulate", str(DEFAULT), "--out", str(DEFAULT)], "--out " + str(DEFAULT) + " is a file"),

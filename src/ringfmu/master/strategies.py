@@ -189,7 +189,8 @@ class Equilibrium:
     the thousands of cycles their oil takes to settle.
 
     Once the fast units repeat (replay is on) and the slow units have stepped one whole
-    replayed cycle, every unit that declares a Boolean input ``settle`` sees it rise at the
+    replayed cycle (or, for units driven by a recorded cycle alone, after their first
+    cycle), every unit that declares a Boolean input ``settle`` sees it rise at the
     next cycle's start: the unit solves for its own periodic state under the inputs of its
     last cycle (its modelDescription says so; the master knows nothing else of it).  The
     run then stops at the end of the first cycle after which the watched per-cycle means
@@ -197,14 +198,19 @@ class Equilibrium:
     """
 
     def __init__(self, master, on: bool, tol: float, watched):
-        self.on, self.tol, self.watched = on, tol, [tuple(k.split(".", 1)) for k in watched]
+        names = {u.name for u in master.units}
+        self.on, self.tol = on, tol
+        self.watched = [key for key in (tuple(k.split(".", 1)) for k in watched) if key[0] in names]
         self.units = [u for u in master.units
                       if getattr(u.variables.get("settle"), "causality", None) == "input"
                       and u.variables["settle"].type == "Boolean"]
+        # units driven by a recorded cycle, none feeding another (a sweep's oil transport):
+        # their inputs repeat from the first cycle on, so they can settle after it
+        self.driven = master.driver is not None and not master.ex.links
         if on and not self.units:
             raise ValueError("--equilibrium: no unit of the scenario declares a Boolean input "
                              "settle (OilTransport does)")
-        if on and not master.replay.on:
+        if on and not (master.replay.on or self.driven):
             raise ValueError("--equilibrium needs replay = true in [run] and slow units: the "
                              "slow units settle on a replayed cycle of the fast units")
         for u in self.units if on else ():  # their own stop (in initialization mode)
@@ -214,7 +220,8 @@ class Equilibrium:
     def end_of_cycle(self, st):
         if not self.on:
             return
-        if st.settle_cycle is None and st.replaying and st.since_check >= 1:
+        ready = (st.replaying and st.since_check >= 1) or (self.driven and st.cycle >= 1)
+        if st.settle_cycle is None and ready:
             self._set(True)
             st.settle_cycle = st.cycle
             st.events.append((st.cycle, "equilibrium: the slow units settle on the replayed "

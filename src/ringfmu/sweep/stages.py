@@ -29,7 +29,10 @@ C. *Oil transport* (only where that supply exceeds a threshold, seed 000: 1 g/h,
    flows back through the top ring gap at some time in the cycle, without which it
    carries no oil up: seed 000 §4.3, the gas engine): the
    second land driven by the recorded gas flows and this arrangement's supply and ring
-   lift, until it settles: LOC by reverse gas flow up the top ring gap.
+   lift, in its periodic state: after one cycle the unit solves for it (its ``settle``
+   input, as ``simulate --equilibrium``; the land fills over thousands of cycles, issue
+   21), and two more cycles show it repeats within ``transport_tol``: LOC by reverse gas
+   flow up the top ring gap.
 """
 from __future__ import annotations
 
@@ -67,7 +70,10 @@ class Settings:
     periodic_tol: float = 0.01
     periodic_floor: float = 1e-3 / G_PER_H  # 1 mg/h
     threshold: float = 1.0 / G_PER_H  # supply to the second land that calls stage C [kg/s]
-    transport_cycles: int = 200  # seed 000: equilibrium takes many cycles
+    #: at most so many cycles of stage C (one to record its inputs, the settle, two to
+    #: show the settled land repeats; the solve's own cycles are not among them)
+    transport_cycles: int = 200
+    transport_tol: float = 1e-3  # stage C's periodic state: LOC repeats within it
     transport_step_deg: float = 2.0
     #: cells around the second land in stage C; 0: the unit's own (the scenario's
     #: [units.OilTransport] nx, else two across the narrowest opening).  600 cells (0.7 mm
@@ -77,9 +83,14 @@ class Settings:
     vapor_cycles: int = 80  # the dry region's oil spread round by a turning top ring
 
     def __post_init__(self):
-        for name in ("min_cycles", "max_cycles", "transport_cycles", "vapor_cycles"):
+        for name in ("min_cycles", "max_cycles", "vapor_cycles"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} = {getattr(self, name)} must be >= 1")
+        if self.transport_cycles < 3:
+            raise ValueError(f"transport_cycles = {self.transport_cycles} must be >= 3 (one to "
+                             f"record the land's inputs, two to see it settled)")
+        if not 1e-8 <= self.transport_tol <= 0.1:
+            raise ValueError(f"transport_tol = {self.transport_tol:g}: valid range [1e-8, 0.1]")
         if self.transport_cells != 0 and not 24 <= self.transport_cells <= 20000:
             raise ValueError(f"transport_cells = {self.transport_cells}: valid 0 (the unit's "
                              f"own grid) or 24 to 20000")
@@ -255,12 +266,16 @@ def arrangement(sc, settings: Settings, arr, base: dict, paths, opener=None, log
         log()
         try:
             res = cosim.run(sub, cycles=settings.transport_cycles, progress=False, trace_cycles=0,
-                            opener=opener, driver=driver, paths=paths)
+                            opener=opener, driver=driver, paths=paths,
+                            equilibrium=settings.transport_tol)
         except Exception as err:
             out.update(reverse_flow=math.nan, transport_error=" | ".join([str(err), *log()]))
         else:
             last = res["cycles"][-1]
             out.update(reverse_flow=last["OilTransport.mdot_loc_gap1"],
-                       oil_land2=last["OilTransport.m_oil_land2@end"], transport=True)
+                       oil_land2=last["OilTransport.m_oil_land2@end"], transport=True,
+                       released=last["OilTransport.mdot_release"],
+                       transport_cycles=len(res["cycles"]),
+                       settle_cycles=int(max(c["OilTransport.settle_cycles@end"] for c in res["cycles"])))
     out["seconds"] = time.perf_counter() - t0
     return out
