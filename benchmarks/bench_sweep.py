@@ -1,5 +1,7 @@
 """Throughput of the gap-arrangement sweep on 1 and 2 Dask workers, measured in one run,
-and the wall time of the full default sweep extrapolated from it.
+and the wall time of the full default sweep extrapolated from it; and, serially in this
+process, stage B with the ring dynamics stepped every cycle (before issue 21) against
+replayed once they repeat (``stages.RINGS_REPEAT``), on the same arrangements.
 
     python benchmarks/bench_sweep.py [--n 8] [--step DEG]
 
@@ -17,6 +19,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
+from ringfmu.fmi.build import ensure_built  # noqa: E402
 from ringfmu.system import scenario  # noqa: E402
 from ringfmu.sweep import arrangements, engine, stages  # noqa: E402
 
@@ -38,7 +41,7 @@ def main():
     picks = full[:: max(1, len(full) // args.n)][: args.n]
     work = Path(tempfile.mkdtemp(prefix="bench_sweep_"))
     t0 = time.perf_counter()
-    engine.run(sc, picks[:1], work / "seed", settings, serial=True, progress=False)
+    base = engine.run(sc, picks[:1], work / "seed", settings, serial=True, progress=False)["baseline"]
     t_base = time.perf_counter() - t0
     rates = {}
     for workers in (1, 2):
@@ -52,6 +55,18 @@ def main():
         rates[workers] = len(res["rows"]) / dt * 60.0
         print(f"{workers} worker(s): {len(res['rows'])} arrangements in {dt:.1f} s -> "
               f"{rates[workers]:.2f} per minute ({len(res['failures'])} failed)")
+    paths = ensure_built("fmus", set(stages.BASELINE) | set(stages.TRANSPORT))
+    seconds, rows = {}, {}
+    for mode, repeat in (("stepped", -1.0), ("replayed", stages.RINGS_REPEAT)):
+        stages.RINGS_REPEAT = repeat  # -1: no cycle repeats, the rings are stepped throughout
+        t0 = time.perf_counter()
+        rows[mode] = [stages.arrangement(sc, settings, a, base, paths) for a in picks]
+        seconds[mode] = time.perf_counter() - t0
+    worst = max(abs(r[k] - s[k]) / max(abs(s[k]), 1e-300) for r, s in zip(rows["replayed"], rows["stepped"])
+                for k in ("up_scraping", "down_scraping", "to_land2"))
+    print(f"stage B serially, {len(picks)} arrangements: rings stepped {seconds['stepped']:.1f} s, "
+          f"replayed once they repeat {seconds['replayed']:.1f} s -> "
+          f"{seconds['stepped'] / seconds['replayed']:.2f}x; largest relative difference {worst:.1e}")
     print(f"baseline (once): {t_base:.0f} s at {settings.step_deg:g} deg; speed-up 2/1 workers "
           f"{rates[2] / rates[1]:.2f}")
     for n in (plain, len(full)):

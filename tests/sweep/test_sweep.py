@@ -5,6 +5,7 @@ import os
 import shutil
 import threading
 import time
+from dataclasses import replace
 
 import pytest
 
@@ -78,6 +79,22 @@ def test_oil_transport_reports_the_settled_land(serial):
         assert r["transport_cycles"] <= SETTINGS.transport_cycles and r["settle_cycles"] > 0
         balance = r["to_land2"] - r["released"] - r["reverse_flow"]
         assert abs(balance) <= 2.0 * SETTINGS.transport_tol * r["to_land2"], r["key"]
+
+
+def test_stage_b_replays_the_rings_once_they_repeat_and_gives_what_stepping_them_gives(
+        serial, sc, monkeypatch):
+    """Nothing of the streak reaches the ring dynamics (their friction is the base track's
+    recording): once their cycle repeats, replaying it hands the lubrication the same
+    inputs as stepping them again."""
+    folder, res = serial
+    settings = replace(SETTINGS, min_cycles=4, max_cycles=4, threshold=1e9)
+    arr = ARRS[1]
+    replayed = stages.arrangement(sc, settings, arr, res["baseline"], ensure_built("fmus"))
+    monkeypatch.setattr(stages, "RINGS_REPEAT", -1.0)  # never repeats: stepped throughout
+    stepped = stages.arrangement(sc, settings, arr, res["baseline"], ensure_built("fmus"))
+    assert replayed["rings_stepped"] < 4 and stepped["rings_stepped"] == 4
+    for name in ("up_scraping", "down_scraping", "to_land2", "P_fric1", "P_fric2"):
+        assert replayed[name] == pytest.approx(stepped[name], rel=1e-9, abs=1e-30), name
 
 
 def test_base_track_once_plus_streak_equals_both_tracks_together_when_periodic(sc):

@@ -78,6 +78,9 @@ class PeriodicReplay:
         self.fed_back = any(s.name in rates.slow_names and d.name not in rates.slow_names
                             for s, _, d, _ in master.ex.links)
         self._plan_of = (None, None)  # (reference cycle, its _ReplayPlan)
+        # what the fast units hand over (a driver's recorded cycle repeats by itself)
+        fast = {u.name for u in rates.fast}
+        self.compared = [key for key in rates.handover if key[0] in fast]
 
     def fast_step(self, st, k):
         """The fast units' step ``k`` of the cycle: replayed, or swept (and kept)."""
@@ -159,7 +162,7 @@ class PeriodicReplay:
                 st.events.append((st.cycle, "check: fast units stepped for one cycle"))
             return
         if st.previous is not None:
-            diff = cycle_difference(st.previous, st.this_cycle, self.m.rates.handover, self.m.ex.index)
+            diff = cycle_difference(st.previous, st.this_cycle, self.compared, self.m.ex.index)
             if diff <= self.tol:
                 st.replaying, st.reference, st.since_check = True, st.this_cycle, 0
                 st.events.append((st.cycle, f"replay: fast units periodic (difference {diff:.2e} "

@@ -207,15 +207,24 @@ def _with(sub, unit, values):
     return replace(sub, start_values=starts)
 
 
+#: the ring dynamics of stage B are replayed once a cycle of theirs repeats the one before
+#: within this (root-mean-square, relative to each signal's largest magnitude)
+RINGS_REPEAT = 1e-9
+
+
 def _streak(sc, settings: Settings, gaps: dict):
     """Stage B's subsystem: the lubrication on the streak; the ring dynamics' friction
     from the base track's periodic cycle (what the lubrication fed back there, one step
-    late)."""
+    late).  Nothing of the streak reaches the ring dynamics, which the recorded cycles
+    drive alone: once a cycle of theirs repeats the last (``RINGS_REPEAT``) it is replayed
+    to the lubrication, stepped as a slow unit at the same step, instead of stepped again
+    (``master.strategies.PeriodicReplay``)."""
     sub = _with(_with(sc.subsystem(SCRAPING, step_deg=settings.step_deg), "RingDynamics", gaps),
                 LUBRICATION, {"tracks": "streak"})
     links = [(BASE_TRACK if (s, d) == (LUBRICATION, "RingDynamics") else s, so, d, di)
              for s, so, d, di in sub.connections]
-    return replace(sub, connections=links)
+    return replace(sub, connections=links, slow_units=(LUBRICATION,), replay=True,
+                   periodic_tol=RINGS_REPEAT, check_every=settings.max_cycles + 1)
 
 
 def _added(a: cosim.Recording, b: cosim.Recording, unit) -> cosim.Recording:
@@ -240,13 +249,15 @@ def arrangement(sc, settings: Settings, arr, base: dict, paths, opener=None, log
                     driver=cosim.merged(drivers, track["last"].lagged(LUBRICATION, BASE_TRACK)),
                     until=(until := _liner_settled(settings)))
     cycles = len(res["cycles"])
+    # the cycles the ring dynamics were stepped (the rest replayed their last)
+    rings = next((c for c, text in res["events"] if text.startswith("replay")), cycles)
     streak, on_base = res["cycles"][-1], track["cycle"]
     both = lambda name: on_base[f"{LUBRICATION}.{name}"] + streak[f"{LUBRICATION}.{name}"]
     out = {"key": arr.key, "phi1": arr.phi1, "phi2": arr.phi2, "phi3": arr.phi3,
            "up_scraping": both("mdot_up_scrape1"), "down_scraping": both("mdot_down_scrape1"),
            "to_land2": both("mdot_to_land2"),
            **{f"P_fric{i}": both(f"P_fric{i}") for i in (1, 2, 3)},
-           "reverse_flow": 0.0, "transport": False, "cycles": cycles,
+           "reverse_flow": 0.0, "transport": False, "cycles": cycles, "rings_stepped": rings,
            "periodic": until(cycles, res["cycles"][-3:])}
     # the land gives oil up through the top ring gap only with gas flowing back through
     # it (seed 000 §4.3: none where the gas always flows down), so stage C runs only then
