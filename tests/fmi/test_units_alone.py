@@ -8,6 +8,12 @@ from ringfmu.fmi.catalog import UNITS
 
 from .alone import read_reference, simulate
 
+# references are compared across machines: numba compiles for the host CPU (fused
+# multiply-adds, its vector math), and the round-off reaches 3e-7 relative near a switch
+# (GasNetwork.mdot_upper2 on an AMD EPYC against the machine that wrote the reference);
+# a change of physics moves the results by far more
+RTOL, ATOL = 1e-6, 1e-7
+
 
 @pytest.mark.parametrize("name", sorted(UNITS))
 def test_fmu_validates(fmu_dir, name):
@@ -33,7 +39,7 @@ def test_simulated_alone_matches_reference(fmu_dir, name):
         scale = max(np.abs(expected).max(), 1e-30)
         if "balance" in col:  # round-off of the masses it balances: compare at their scale
             scale = max(masses)
-        np.testing.assert_allclose(result[col], expected, rtol=1e-7, atol=1e-9 * scale,
+        np.testing.assert_allclose(result[col], expected, rtol=RTOL, atol=ATOL * scale,
                                    err_msg=f"{name}.{col}")
 
 
@@ -54,7 +60,7 @@ def test_the_reference_run_an_fmu_ships_repeats_from_its_own_files(fmu_dir, tmp_
     ref = np.genfromtxt(tmp_path / "documentation" / f"{name}_ref.csv", delimiter=",", names=True)
     for col in ref.dtype.names:
         scale = max(np.abs(ref[col]).max(), 1e-30)
-        np.testing.assert_allclose(result[col], ref[col], rtol=1e-7, atol=1e-9 * scale, err_msg=col)
+        np.testing.assert_allclose(result[col], ref[col], rtol=RTOL, atol=ATOL * scale, err_msg=col)
 
 
 def test_crank_reference_is_the_exact_kinematics(fmu_dir):

@@ -179,4 +179,11 @@ def test_the_exported_arrays_are_the_trained_weights():
         fresh = np.load(tr.export_numpy(tr.MODELS / tr.WEIGHTS, Path(tmp) / "x.npz"))
         shipped = np.load(tr.MODELS / tr.EXPORTED)
         assert sorted(fresh.files) == sorted(shipped.files)
-        assert all(np.array_equal(fresh[k], shipped[k]) for k in fresh.files)
+        # the weights are copied; the latents are computed (the encoder run once), to the
+        # float32 round-off of the host's kernels (5.7e-7 relative on an AMD EPYC)
+        for k in fresh.files:
+            if k == "latents":
+                np.testing.assert_allclose(fresh[k], shipped[k], rtol=0,
+                                           atol=1e-5 * np.abs(shipped[k]).max())
+            else:
+                np.testing.assert_array_equal(fresh[k], shipped[k], err_msg=k)
