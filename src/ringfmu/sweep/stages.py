@@ -287,6 +287,6 @@ def arrangement(sc, settings: Settings, arr, base: dict, paths, opener=None, log
                        oil_land2=last["OilTransport.m_oil_land2@end"], transport=True,
                        released=last["OilTransport.mdot_release"],
                        transport_cycles=len(res["cycles"]),
-                       settle_cycles=int(max(c["OilTransport.settle_cycles@end"] for c in res["cycles"])))
+                       settle_cycles=int(last["OilTransport.settle_cycles@end"]))
     out["seconds"] = time.perf_counter() - t0
     return out
