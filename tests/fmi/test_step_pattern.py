@@ -95,9 +95,9 @@ def _every_unit_run(fmu_path, workdir, drivers, dt_ref, steps):
 @pytest.mark.parametrize("name", sorted(DRIVERS))
 def test_every_unit_ends_where_regular_steps_end_whatever_the_pattern(fmu_dir, tmp_path, name):
     """60 deg at 2000 rpm in 0.5 deg steps, against 1e-6 s steps between random ones of
-    0.1 to 1.5 deg and a short last step: every output at the end within 5 % of its largest
-    magnitude in the regular run (the irregular pattern's coarser steps integrate less
-    accurately), and no output beyond twice that on the way, but the mass flows [kg/s]
+    0.1 to 1.5 deg, one to fill and a last one of 0.5 deg: every output at the end within
+    5 % of its largest magnitude in the regular run (the irregular pattern's coarser steps
+    integrate less accurately), and no output beyond twice that on the way, but the mass flows [kg/s]
     a unit hands on: what moved between two input samples is reported over the step
     that follows, so that the receiving unit gets exactly that mass (their totals, the
     m_ outputs, are held to the 5 %); a 1e-6 s step after a long one shows it as a brief
@@ -105,9 +105,12 @@ def test_every_unit_ends_where_regular_steps_end_whatever_the_pattern(fmu_dir, t
     regular = [H_REF] * 120
     rng = np.random.default_rng(2)
     irregular = []
-    while sum(irregular) < 117 * H_REF:
+    while sum(irregular) < 115.9 * H_REF:
         irregular += [1e-6, float(rng.uniform(0.2 * H_REF, 3.0 * H_REF))]
-    irregular.append(120 * H_REF - sum(irregular))
+    # the last step as the regular one's: a host samples the inputs at a step's start, so
+    # both end on inputs of the same instant (a film is a local value: the lubrication's
+    # streak film changes 0.17 um per 0.46 mm of travel there)
+    irregular += [119 * H_REF - sum(irregular), H_REF]
     path = fmu_dir / f"{name}.fmu"
     outs, end_reg, peak_reg = _every_unit_run(path, tmp_path / "regular", DRIVERS[name], H_REF, regular)
     _, end_irr, peak_irr = _every_unit_run(path, tmp_path / "irregular", DRIVERS[name], H_REF, irregular)

@@ -115,3 +115,25 @@ def test_a_face_barely_off_the_bore_rides_on_the_film_the_touching_ring_rides_on
     assert ref.h0 < near.h0 < ref.h0 + 1e-8
     assert near.W_h + near.W_a == pytest.approx(1e11 * (near.h0 - 1e-12 - ref.h0), rel=1e-4)
     assert near.W_h + near.W_a < 300.0  # it carries less than the touching ring's mean load
+
+
+@pytest.mark.parametrize("n_steps", [1, 3, 7, 50])
+def test_a_ring_meets_the_film_ahead_of_it_however_its_travel_is_cut_into_steps(n_steps):
+    """In steps shorter than a node the ring meets the film ahead of it, not the mean of
+    the node it stands in (which holds part of what it left): over any travel it meets
+    exactly the film that lay there, going on and coming back, and leaves its own."""
+    liner = lo.Liner(z_max=0.01, n_nodes=10)  # 1 mm nodes
+    dz, h0, h_left = liner.dz, 4e-6, 1e-6
+    a, b = 2.3e-3, 6.7e-3
+    h, splits = np.full(liner.n_nodes, h0), {}
+    for way, film in (((a, b), h0), ((b, a), h_left)):
+        met_total = 0.0
+        zs = np.linspace(*way, n_steps + 1)
+        for z0, z1 in zip(zs[:-1], zs[1:]):
+            nodes, frac, met = lo._sweep(liner, h, z0, z1, splits)
+            met_total += met
+            lo._lay(liner, h, nodes, frac, z0, z1, h_left, splits)
+        assert met_total == pytest.approx(film * (b - a), rel=1e-12)
+    edges = np.arange(liner.n_nodes + 1) * dz
+    covered = np.clip(np.minimum(edges[1:], b) - np.maximum(edges[:-1], a), 0.0, dz)
+    np.testing.assert_allclose(h, (covered * h_left + (dz - covered) * h0) / dz, rtol=1e-12)

@@ -61,6 +61,9 @@ class LinerState:
                                                      "supplied")})
     direction: np.ndarray = field(default_factory=lambda: np.zeros(3))
     last_h0: dict = field(default_factory=dict)  # (track, ring, land) -> h0 of the last step
+    #: track -> {node: [(from, to, film), ...]}: nodes a sweep ended in, in pieces (one
+    #: side swept, the other not)
+    split: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -104,18 +107,105 @@ def initial_state(liner: Liner, h0: float) -> LinerState:
     return LinerState(np.full((len(TRACKS), liner.n_nodes), float(h0)), np.zeros((len(TRACKS), 3)))
 
 
-def _sweep(liner: Liner, h: np.ndarray, z0: float, z1: float):
+#: most pieces a node keeps (the least different neighbours merge beyond)
+MAX_PIECES = 4
+
+
+def _pieces(liner: Liner, h: np.ndarray, k: int, splits: dict) -> list:
+    """Node k's film as (from, to, film) pieces [m, m, m]: several where sweeps ended in
+    it (``splits[k]``, kept while they hold the node's oil), else one."""
+    dz = liner.dz
+    if k in splits:
+        pieces = splits[k]
+        if abs(_content(pieces, -math.inf, math.inf) - h[k] * dz) <= 1e-12 * max(h[k] * dz, 1e-300):
+            return pieces
+    return [(k * dz, (k + 1) * dz, float(h[k]))]
+
+
+def _content(pieces, lo: float, hi: float) -> float:
+    """Oil of the pieces between lo and hi [m^2]."""
+    return sum(max(min(b, hi) - max(a, lo), 0.0) * v for a, b, v in pieces)
+
+
+def _merged(pieces) -> list:
+    """Neighbours of the same film joined; beyond MAX_PIECES the least different ones
+    too (their mean by volume: the oil stays)."""
+    out = []
+    for a, b, v in pieces:
+        if out and abs(out[-1][2] - v) <= 1e-12 * max(abs(v), 1e-300):
+            out[-1] = (out[-1][0], b, out[-1][2])
+        else:
+            out.append((a, b, v))
+    while len(out) > MAX_PIECES:
+        j = min(range(len(out) - 1), key=lambda j: abs(out[j][2] - out[j + 1][2]))
+        (a, m, u), (_, b, v) = out[j], out[j + 1]
+        out[j:j + 2] = [(a, b, (u * (m - a) + v * (b - m)) / (b - a))]
+    return out
+
+
+def _sweep(liner: Liner, h: np.ndarray, z0: float, z1: float, splits=None):
     """The nodes touched between z0 and z1 (a slice), the fraction of each swept and the
-    oil volume there [m^2].  A step sweeps a few nodes: plain floats beat numpy here."""
+    oil volume there [m^2].  A step sweeps a few nodes: plain floats beat numpy here.
+
+    In a node a sweep ended in (``splits``: node -> where, and the film either side) a
+    ring meets the film of the part it sweeps, not the node's mean: in steps shorter
+    than a node, and where it turns, it met again part of the film it had left (a
+    numerical diffusion that made the streak's scraping depend on the step over the
+    node size: 60 % in the seed 000 diesel between 600 and 2400 nodes)."""
     lo, hi = min(z0, z1), max(z0, z1)
     dz = liner.dz
     first, last = max(int(lo // dz), 0), min(int(hi // dz) + 1, liner.n_nodes)
     frac = [min(max((min((k + 1) * dz, hi) - max(k * dz, lo)) / dz, 0.0), 1.0)
             for k in range(first, last)]
+    return slice(first, last), np.array(frac), _oil_between(liner, h, lo, hi, splits or {})
+
+
+def _oil_between(liner: Liner, h: np.ndarray, lo: float, hi: float, splits: dict) -> float:
+    """Oil on the liner between lo and hi [m^2], by the nodes' pieces."""
+    dz = liner.dz
+    first, last = max(int(lo // dz), 0), min(int(hi // dz) + 1, liner.n_nodes)
     met = 0.0
-    for f, v in zip(frac, h[first:last].tolist()):
-        met += f * v
-    return slice(first, last), np.array(frac), met * dz
+    for k, v in enumerate(h[first:last].tolist(), start=first):
+        if k in splits:
+            met += _content(_pieces(liner, h, k, splits), lo, hi)
+        else:
+            met += max(min((k + 1) * dz, hi) - max(k * dz, lo), 0.0) * v
+    return met
+
+
+def _inlet_film(liner: Liner, h: np.ndarray, z0: float, z1: float, met: float, splits: dict) -> float:
+    """Mean film [m] the ring's inlet meets: over its sweep, and over one node ahead of
+    where it stood if it sweeps less (the inlet takes in the film ahead of the face, not
+    a band finer than the liner's nodes; the oil it takes is still what it sweeps)."""
+    L, dz = abs(z1 - z0), liner.dz
+    if L >= dz:
+        return met / L
+    lo, hi = (z0, z0 + dz) if z1 > z0 else (z0 - dz, z0)
+    lo, hi = max(lo, 0.0), min(hi, liner.n_nodes * dz)
+    return _oil_between(liner, h, lo, hi, splits) / (hi - lo) if hi > lo else met / L
+
+
+def _lay(liner: Liner, h: np.ndarray, nodes: slice, frac, z0: float, z1: float, h_left: float,
+         splits: dict):
+    """Lay the film h_left [m] over the swept z0..z1 (``h`` and ``splits`` in place): the
+    partly swept nodes keep the film of their unswept part, in pieces."""
+    dz = liner.dz
+    lo, hi = min(z0, z1), max(z0, z1)
+    partial = {k: _pieces(liner, h, k, splits) for k in {nodes.start, nodes.stop - 1}
+               if nodes.start <= k < nodes.stop}
+    h[nodes] += frac * (h_left - h[nodes])
+    for k in range(nodes.start, nodes.stop):
+        splits.pop(k, None)
+    for k, old in partial.items():
+        a, b = k * dz, (k + 1) * dz
+        if lo <= a and hi >= b:  # swept whole
+            continue
+        new = _merged(sorted([(pa, min(pb, lo), v) for pa, pb, v in old if pa < lo]
+                             + [(max(pa, hi), pb, v) for pa, pb, v in old if pb > hi]
+                             + [(max(lo, a), min(hi, b), h_left)]))
+        h[k] = _content(new, a, b) / dz
+        if len(new) > 1:
+            splits[k] = new
 
 
 @dataclass
@@ -174,6 +264,7 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
     """
     h = state.h.copy()
     last_h0 = dict(state.last_h0)
+    splits = [dict(state.split.get(t, {})) for t in range(len(TRACKS))]
     carried = state.carried.copy()
     released = {k: v.copy() for k, v in state.released.items()}
     moving = np.sign(x_new - x_old)  # + piston going down
@@ -193,14 +284,15 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
             if L == 0.0:
                 results[t][i] = RingResult([], 0.0, 0.0)
                 continue
-            nodes, frac, met = _sweep(liner, h[t], z0, z1)
+            nodes, frac, met = _sweep(liner, h[t], z0, z1, splits[t])
             available = met + carried[t, i]
             if i == 2 and moving < 0:  # the crankcase floods the oil ring's inlet
                 extra = max(liner.h_flood * L - available, 0.0)
                 released["supplied"][t] += extra
                 available += extra
             mu = float(oil_props.viscosity(oil, liner.temperature(rings[i].z + x_new)))
-            h_in = available / L
+            # the oil met over the sweep, the film the inlet meets (not finer than a node)
+            h_in = (available - met) / L + _inlet_film(liner, h[t], z0, z1, met, splits[t])
             contacts = []
             streak_gap = t == 1 and i == 2  # the oil ring gap lays the streak itself
             open_ = streak_open[i] if t == 1 else 0.0
@@ -233,7 +325,7 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
             # the carried oil and every release stay >= 0
             left = min(h_left * L, available)
             h_left = left / L
-            h[t, nodes] += frac * (h_left - h[t, nodes])
+            _lay(liner, h[t], nodes, frac, z0, z1, h_left, splits[t])
             new_carried = available - left
             if i == 2:  # the oil ring returns what it scrapes to the crankcase at once
                 released["crankcase"][t] += new_carried
@@ -242,7 +334,7 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
             carried[t, i] = new_carried
             results[t][i] = RingResult(contacts, h_left, accumulation)
     direction[:] = moving if moving != 0 else direction
-    return LinerState(h, carried, released, direction, last_h0), results
+    return LinerState(h, carried, released, direction, last_h0, dict(enumerate(splits))), results
 
 
 def _land_contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, clearance, h_last=None,
