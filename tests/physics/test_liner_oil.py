@@ -137,3 +137,15 @@ def test_a_ring_meets_the_film_ahead_of_it_however_its_travel_is_cut_into_steps(
     edges = np.arange(liner.n_nodes + 1) * dz
     covered = np.clip(np.minimum(edges[1:], b) - np.maximum(edges[:-1], a), 0.0, dz)
     np.testing.assert_allclose(h, (covered * h_left + (dz - covered) * h0) / dz, rtol=1e-12)
+
+
+def test_the_oil_ring_gap_going_down_its_streak_takes_none_of_it():
+    """The oil ring has no face over its own gap: going down the streak it leaves all it
+    meets, whatever the step (its inlet's view ahead of a short sweep is a face's), so
+    none of the streak goes to the crankcase then; going up it lays the streak anew."""
+    prev = None
+    for th, state, _ in run(step_deg=0.25):
+        now = state.released["crankcase"][1]
+        if prev is not None and state.direction[0] > 0:  # moving down
+            assert now == prev
+        prev = now
