@@ -315,8 +315,7 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
                 # the sliding brings (film.h_left < 0); the face then leaves the liner dry
                 h_in = min(max(c.film.h_left, 0.0) if c.film else h_in, h_in)
             # the part under the gap keeps what came in; the faced part what the face left
-            # (a ring with no face here, the oil ring's gap on its streak, leaves it all)
-            h_left = open_ * available / L + (1.0 - open_) * (h_in if lands else available / L)
+            h_left = open_ * available / L + (1.0 - open_) * h_in
             if streak_gap and moving < 0:  # going up it lays the streak, from crankcase oil
                 h_left = liner.h_streak
                 extra = max(h_left * L - available, 0.0)
@@ -325,7 +324,8 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
             # never more than it has, in floating point too (h_in = available / L rounds):
             # the carried oil and every release stay >= 0
             lays = bool(lands) or (streak_gap and moving < 0)
-            left = min(h_left * L, available) if lays else available  # no face: it all stays
+            # a ring with no face here (the oil ring's gap on its streak) leaves all it met
+            left = min(h_left * L, available) if lays else available
             h_left = left / L
             _lay(liner, h[t], nodes, frac, z0, z1, h_left, splits[t])
             new_carried = available - left
