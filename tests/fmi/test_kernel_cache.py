@@ -4,6 +4,7 @@ where numba keeps what it compiled.  The first step says which it was, and how l
 import subprocess
 import sys
 import textwrap
+from pathlib import Path
 
 # a fresh process per extraction (a package is imported once per process), as hosts do
 SCRIPT = textwrap.dedent("""
@@ -52,8 +53,6 @@ def test_a_second_extraction_loads_the_kernels_the_first_compiled(fmu_dir, tmp_p
     assert len(second) == 1 and "loaded from the cache" in second[0], second
     units = cache / "units"
     assert str(units) in first[0] and any(units.rglob("*.nbi"))
-    from pathlib import Path
-
     # nothing compiled into either unpacked folder: the package ran from the cache's copy
     assert folder1 != folder2
     assert not any(Path(folder1).rglob("*.nbi")) and not any(Path(folder2).rglob("*.nbi"))
@@ -69,6 +68,4 @@ def test_an_fmu_loaded_after_another_in_one_process_also_runs_from_the_cache(fmu
     second, _ = _run(fmus, cache)
     assert len(first) == 2 and any("compiled (cached" in ln for ln in first), first
     assert len(second) == 2 and all("loaded from the cache" in ln for ln in second), second
-    from pathlib import Path
-
     assert not any(any(Path(f).rglob("*.nbi")) for f in folders)
