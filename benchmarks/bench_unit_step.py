@@ -58,6 +58,10 @@ DRIVERS = {
     "RingDynamics": {"p_above1": lambda i: TABLE.state(theta(i))[0],
                      "p_behind1": lambda i: TABLE.state(theta(i))[0],
                      "a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2]},
+    "CrownLand": {"p_crown": lambda i: TABLE.state(theta(i))[0],
+                  "mdot_topland": lambda i: land_gap_flow(i), "mdot_gap1": lambda i: land_gap_flow(i),
+                  "mdot_up_scrape": lambda i: 2e-6,
+                  "a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2]},
     "Crankshaft": {"p_cyl": lambda i: TABLE.state(theta(i))[0],
                    "v_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[1],
                    "P_fric1": lambda i: 200.0},
@@ -116,6 +120,8 @@ def physics_run(name):
         return land_oil_physics_run()
     if name == "LinerVaporization":
         return vapor_physics_run()
+    if name == "CrownLand":
+        return crown_physics_run()
     if name == "Crankshaft":
         return crankshaft_physics_run()
     slave = initialized("GasNetwork")
@@ -231,6 +237,24 @@ def vapor_physics_run():
             st[0] = lv.vapor_step(slave.liner, st[0], slave.species_data, slave.fresh, h_below, 1e-6,
                                   st[1], x, 0.018, 0.0, 12.0, 900.0, TABLE.state(theta(i))[0], H)
             st[1] = x
+    return run
+
+
+def crown_physics_run():
+    """The crown land's film step with the unit's defaults, called directly."""
+    from ringfmu.physics import crown_land as cl
+
+    slave = initialized("CrownLand")
+    st = [slave.state]
+    clock = [0]
+
+    def run(n):
+        for _ in range(n):
+            i = clock[0] = clock[0] + 1
+            a = k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2]
+            gap = land_gap_flow(i)
+            drive = cl.CrownDrive(a, gap, gap, TABLE.state(theta(i))[0], 520.0, 2e-6)
+            st[0] = cl.step(slave.land, st[0], drive, H)
     return run
 
 

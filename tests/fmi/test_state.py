@@ -24,6 +24,9 @@ def _drive(host, name, k):
     elif name == "OilTransport":  # oil supplied, gas down the gap, then back up
         host.set(mdot_gap1=2e-4 if k < 40 else -1e-4, p_crown=30e5 if k < 40 else 4e5, p_land2=5e5,
                  mdot_gap2=5e-5, a_p=3000.0 * math.cos(k / 10.0), mdot_supply=1e-5, phi_supply=5.0)
+    elif name == "CrownLand":  # oil from the ring, the crevice fills then empties, TDC's fling
+        host.set(mdot_up_scrape=2e-6, mdot_topland=3e-3 if k < 40 else -2e-3, p_crown=40e5,
+                 a_p=8000.0 * math.cos(k / 10.0))
     elif name == "RingDynamics":  # the ring lifts and lands again within the window
         host.set(p_below1=3e5 if 32 <= k < 45 else 1e5, p_above1=1e5 + 1e4 * k)
 

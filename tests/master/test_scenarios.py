@@ -47,13 +47,18 @@ def _whole(sc, step_deg):
 @pytest.mark.parametrize("path", SCENARIOS, ids=[p.stem for p in SCENARIOS])
 def test_scenario_runs_a_whole_cycle_with_every_unit(fmu_dir, path):
     """One engine cycle at 2 deg with every unit the scenario declares; the land's oil
-    account closes (held + released + LOC = supplied, to round-off)."""
+    account closes (held + released + LOC = supplied, to round-off), and so does the
+    crown land's, whose supply is all the oil the other units send above the top ring."""
     sc = scenario.load(path, fmu_dir)
     res = cosim.run(_whole(sc, 2.0), fmu_dir=fmu_dir, cycles=1, progress=False)
     last = res["cycles"][-1]
     assert np.isfinite(list(last.values())).all()
     if "OilTransport.m_balance@end" in last:
         assert abs(last["OilTransport.m_balance@end"]) < 1e-12
+    if "CrownLand.m_balance@end" in last:
+        assert abs(last["CrownLand.m_balance@end"]) < 1e-12
+        sent = last["RingLinerLubrication.m_loc_scraped@end"] + last["OilTransport.m_loc@end"]
+        assert last["CrownLand.m_supplied@end"] == pytest.approx(sent, rel=1e-9, abs=1e-18)
 
 
 @pytest.mark.slow

@@ -1,6 +1,7 @@
 """The units ringfmu ships, by model identifier."""
 from .slaves.crank_kinematics import CrankKinematics
 from .slaves.crankshaft import Crankshaft
+from .slaves.crown_land import CrownLand
 from .slaves.engine_cycle import EngineCycle
 from .slaves.gas_network import GasNetwork
 from .slaves.liner_vaporization import LinerVaporization
@@ -9,5 +10,5 @@ from .slaves.ring_dynamics import RingDynamics
 from .slaves.ring_liner_lubrication import RingLinerLubrication
 
 UNITS = {cls.__name__: cls for cls in (CrankKinematics, EngineCycle, GasNetwork, RingDynamics,
-                                       RingLinerLubrication, OilTransport,
+                                       RingLinerLubrication, OilTransport, CrownLand,
                                        LinerVaporization, Crankshaft)}

@@ -83,6 +83,28 @@ def _land_flows():
         "mdot_supply_streak")])
 
 
+def _crown_flows():
+    """One cycle at 1 deg of the crown land's boundary: the diesel cylinder pressure in the
+    crevice (12 mm x 0.35 mm, isothermal at 520 K), gas through the top ring gap to a
+    second land lagging the cylinder as in ``_land_flows``, the crevice's filling on top,
+    the piston acceleration, 5 g/h of oil from the top ring."""
+    from ringfmu.physics import kinematics as k
+    from ringfmu.physics import orifice
+
+    cyl = _cylinder_pressure()[:721]
+    theta = np.arange(0.0, 721.0)
+    p = cyl["p_cyl"]
+    p_land = 1.5e5 + 0.055 * np.interp((theta - 88.0) % 720.0, theta, p)
+    gap1 = orifice.mass_flow(0.65 * 0.45e-3 * 0.35e-3, p, 520.0, p_land, 460.0)
+    volume = np.pi * 0.0954 * 0.35e-3 * 12e-3
+    filling = np.gradient(p * volume / (orifice.R_GAS * 520.0), cyl["time"])
+    geom = k.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
+    a_p = k.piston_motion(geom, np.radians(theta), 2000 * np.pi / 30)[2]
+    cols = (cyl["time"], a_p, gap1 + filling, gap1, p, np.full(721, 5e-3 / 3600))
+    return np.array(list(zip(*cols)), dtype=[(n, float) for n in (
+        "time", "a_p", "mdot_topland", "mdot_gap1", "p_crown", "mdot_up_scrape")])
+
+
 def _cylinder_gas():
     """Two cycles at 1 deg: the diesel cylinder pressure and temperature, Woschni's gas
     velocity (C1 = 6.18 in gas exchange, 2.28 closed, motored) and the piston position."""
@@ -129,6 +151,7 @@ def cases() -> dict:
                                      input=_lubrication_loads(), start_values={"n_liner_nodes": 300}),
         "LinerVaporization": dict(stop_time=2 * CYCLE_S, output_interval=CYCLE_S / 720,
                                   input=_cylinder_gas(), start_values={"n_stroke_nodes": 60}),
+        "CrownLand": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_crown_flows()),
         "OilTransport": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_land_flows(),
                              start_values={"phi_gap1": 0.0, "phi_gap2": 120.0, "phi_supply": 5.0}),
     }

@@ -93,14 +93,27 @@ def oil_transport(d: Description) -> dict:
             "omega": d["engine"]["speed"]}
 
 
+def _species(d: Description) -> dict:
+    p = {"species": ", ".join(d.species)}
+    p.update({f"x{k}": d.fractions[k - 1] if k <= len(d.fractions) else 0.0 for k in range(1, 7)})
+    return p
+
+
+def crown_land(d: Description) -> dict:
+    land = d["land1"]
+    return {"bore": d["engine"]["bore"], "h_land1": land["height"], "c_land1": land["clearance"],
+            "T_land1": land["temperature"], **_oil(d), **_species(d),
+            # a settle and the cycle means take the engine's cycle
+            "omega": d["engine"]["speed"]}
+
+
 def liner_vaporization(d: Description) -> dict:
     stroke = d["engine"]["stroke"]
     p = {"bore": d["engine"]["bore"], "stroke": stroke, "z_ocr": ring_centre(d, 3), **_oil(d),
          # the engine's speed sets the cycle its per-cycle mean is taken over
          "omega": d["engine"]["speed"],
          "T_liner_top": d["liner"]["T_top"], "T_liner_bdc1": liner_temperature(d, stroke),
-         "species": ", ".join(d.species), "phi_gap1": d["gaps"]["ring1"]}
-    p.update({f"x{k}": d.fractions[k - 1] if k <= len(d.fractions) else 0.0 for k in range(1, 7)})
+         "phi_gap1": d["gaps"]["ring1"], **_species(d)}
     return p
 
 
@@ -112,6 +125,7 @@ DERIVED = {
     "RingDynamics": ring_dynamics,
     "RingLinerLubrication": ring_liner_lubrication,
     "OilTransport": oil_transport,
+    "CrownLand": crown_land,
     "LinerVaporization": liner_vaporization,
     "Crankshaft": lambda d: {"bore": d["engine"]["bore"]},
 }

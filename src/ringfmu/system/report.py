@@ -42,6 +42,25 @@ def summary(result) -> list[str]:
         vap = lambda key: np.mean(cols[f"LinerVaporization.{key}"][last]) * 3.6e6
         lines.append(f"liner vaporization {vap('mdot_vap'):.4g} g/h (below the dry region "
                      f"{vap('mdot_vap_below'):.4g}, dry region {vap('mdot_vap_dry'):.4g})")
+    return lines + _crown_lines(cols, last)
+
+
+def _crown_lines(cols, last) -> list[str]:
+    """The crown land's oil, and the LOC by the path it takes into the chamber."""
+    if "CrownLand.m_oil_crown" not in cols:
+        return []
+    rate = lambda key: np.mean(cols[f"CrownLand.{key}"][last]) * 3.6e6
+    supplied, t = cols["CrownLand.m_supplied"][last], cols["time"][last]
+    fed = (supplied[-1] - supplied[0]) / (t[-1] - t[0]) * 3.6e6 if t[-1] > t[0] else 0.0
+    lines = [f"crown land: {cols['CrownLand.m_oil_crown'][-1] * 1e6:.4g} mg of oil, supplied "
+             f"{fed:.4g} g/h (up-scraping and reverse flow), thrown off {rate('mdot_throw_off'):.4g} "
+             f"g/h, evaporated {rate('mdot_vap_crown'):.4g} g/h, blown into groove 1 "
+             f"{rate('mdot_returned'):.4g} g/h"]
+    if "LinerVaporization.mdot_vap" in cols:
+        liner = np.mean(cols["LinerVaporization.mdot_vap"][last]) * 3.6e6
+        crown = rate("mdot_throw_off") + rate("mdot_vap_crown")
+        lines.append(f"LOC by path: {liner + crown:.4g} g/h = liner vaporization {liner:.4g} + "
+                     f"crown land {crown:.4g} (throw-off and evaporation)")
     return lines
 
 
@@ -110,7 +129,8 @@ def plot_cycle(result, path, title="") -> Path:
 
 
 def plot_loc(table, path, title="") -> Path:
-    """LOC by mechanism and oil on the second land against the cycle number."""
+    """LOC by mechanism (and, dashed, by the crown land's paths into the chamber) and oil
+    on the second land against the cycle number."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -122,6 +142,10 @@ def plot_loc(table, path, title="") -> Path:
         key = f"LOC_{mech} [g/h]"
         if key in table:
             axes[0].plot(n, table[key], label=mech.replace("_", " "))
+    for path, key in (("crown land: throw-off", "crown_throw_off [g/h]"),
+                      ("crown land: evaporation", "crown_vaporization [g/h]")):
+        if key in table:
+            axes[0].plot(n, table[key], "--", label=path)
     axes[0].set_ylabel("LOC [g/h]")
     axes[0].legend(loc="upper right")
     if "oil_land2 [mg]" in table:

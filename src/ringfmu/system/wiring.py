@@ -4,9 +4,9 @@ scenario and the .ssp, and knows nothing of the ring pack itself)."""
 
 #: the units a scenario runs unless its [system] units says otherwise, in coupling order
 DEFAULT_SYSTEM = ("CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics",
-                  "RingLinerLubrication", "OilTransport", "LinerVaporization")
+                  "RingLinerLubrication", "OilTransport", "CrownLand", "LinerVaporization")
 #: units that may step slower than the crank-angle step and take replayed inputs
-SLOW_UNITS = ("OilTransport", "LinerVaporization")
+SLOW_UNITS = ("OilTransport", "CrownLand", "LinerVaporization")
 #: the coupling of the present units: (source unit, output, target unit, input)
 CONNECTIONS = (
     ("CrankKinematics", "theta", "EngineCycle", "theta"),
@@ -35,6 +35,13 @@ CONNECTIONS = (
     ("RingDynamics", "lift2", "OilTransport", "lift2"),
     ("RingLinerLubrication", "mdot_to_land2", "OilTransport", "mdot_supply"),
     ("RingLinerLubrication", "mdot_to_land2_streak", "OilTransport", "mdot_supply_streak"),
+    # the crown land: what the top ring scrapes up and the reverse gas carries up its gap,
+    # moved by the crevice's gas and the piston's inertia
+    ("CrankKinematics", "a_p", "CrownLand", "a_p"),
+    *((("GasNetwork", q, "CrownLand", q) for q in (
+        "mdot_topland", "mdot_gap1", "mdot_upper1", "p_crown", "T_gas_crown"))),
+    ("RingLinerLubrication", "mdot_to_crown", "CrownLand", "mdot_up_scrape"),
+    ("OilTransport", "mdot_loc_gap1", "CrownLand", "mdot_reverse_oil"),
     # evaporation from the exposed liner: the cylinder gas, the film the rings leave
     ("EngineCycle", "p_cyl", "LinerVaporization", "p_cyl"),
     ("EngineCycle", "T_gas", "LinerVaporization", "T_gas"),
@@ -59,6 +66,12 @@ CYCLE_COLUMNS = {
     "blowby_std [L/min]": ("GasNetwork.blowby_std", 6e4),
     **{f"P_fric{i} [W]": (f"RingLinerLubrication.P_fric{i}", 1.0) for i in (1, 2, 3)},
     **{f"LOC_{mech} [g/h]": (key, 3.6e6) for mech, key in LOC_SOURCES.items()},
+    # the oil above the top ring by the path it takes (crown land): into the chamber
+    # (thrown off, evaporated) or blown back down into groove 1
+    "crown_throw_off [g/h]": ("CrownLand.mdot_throw_off", 3.6e6),
+    "crown_vaporization [g/h]": ("CrownLand.mdot_vap_crown", 3.6e6),
+    "crown_to_groove1 [g/h]": ("CrownLand.mdot_returned", 3.6e6),
+    "oil_crown [mg]": ("CrownLand.m_oil_crown@end", 1e6),
     "oil_land2 [mg]": ("OilTransport.m_oil_land2@end", 1e6),
     "oil_released_land2 [g/h]": ("OilTransport.mdot_release", 3.6e6),
     "imep [bar]": ("EngineCycle.imep@end", 1e-5),
@@ -67,7 +80,8 @@ CYCLE_COLUMNS = {
 #: cycle's value (round-off only): the units' oil accounts (held + released - supplied)
 BALANCES = {"oil_balance_land2_drift [kg]": "OilTransport.m_balance@end",
              "oil_balance_liner_drift [kg]": "RingLinerLubrication.m_balance@end",
-             "oil_balance_vapor_drift [kg]": "LinerVaporization.m_balance@end"}
+             "oil_balance_vapor_drift [kg]": "LinerVaporization.m_balance@end",
+             "oil_balance_crown_drift [kg]": "CrownLand.m_balance@end"}
 #: gas in the network minus what came from the cylinder and left as blow-by: constant
 GAS_BALANCE = ("GasNetwork.m_network@end", "GasNetwork.m_from_cylinder@end", "GasNetwork.m_blowby@end")
 

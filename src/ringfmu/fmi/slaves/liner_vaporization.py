@@ -26,11 +26,9 @@ from ..interface import FmiError, input_, output, parameter
 from ..slave import RingSlave
 from .crank_kinematics import BORE
 from .oil_params import OIL, make_oil, oil_problems
+from .species_params import N_SPECIES, SPECIES, species_data, species_problems
 
-N_SPECIES = 6
 N_LINER_IN = 8  # RingLinerLubrication's h_liner1..8
-DEFAULT_SPECIES = "docosane, tetracosane, hexacosane, octacosane, dotriacontane, hexatriacontane"
-DEFAULT_X = (0.02, 0.08, 0.25, 0.30, 0.25, 0.10)
 
 
 def _interface():
@@ -43,10 +41,7 @@ def _interface():
                   display_unit="degC", min=250.0, max=800.0),
         parameter("T_liner_bdc1", 393.15, "K", "Liner temperature at the top ring's BDC (z = stroke)",
                   display_unit="degC", min=250.0, max=800.0),
-        parameter("species", DEFAULT_SPECIES, None, f"Oil pseudo-species (names the chemicals "
-                  f"library knows), comma-separated, 1 to {N_SPECIES}"),
-        *(parameter(f"x{k}", x, None, f"Mole fraction of species {k} in fresh oil", min=0.0, max=1.0)
-          for k, x in enumerate(DEFAULT_X, start=1)),
+        *SPECIES,
         *OIL,
         parameter("h_vortex", 1e-6, "m", "Film a flooded top ring leaves in its gap vortex",
                   display_unit="um", min=0.0, max=1e-4),
@@ -95,44 +90,21 @@ class LinerVaporization(RingSlave):
     interface = _interface()
     shared_state = ("liner", "species_data", "fresh")
 
-    def _names(self):
-        return [n.strip() for n in self.species.split(",") if n.strip()]
-
     def check_parameters(self):
-        problems = oil_problems(self)
-        names = self._names()
-        if len({n.lower() for n in names}) != len(names):
-            problems.append(f"species = {self.species!r} names a species twice; valid: each once")
-        if not 1 <= len(names) <= N_SPECIES:
-            problems.append(f"species = {self.species!r} names {len(names)} species; valid: 1 to "
-                            f"{N_SPECIES}")
-        x = np.array([getattr(self, f"x{k}") for k in range(1, N_SPECIES + 1)])
-        if any(x[len(names):] > 0):
-            problems.append(f"x{len(names) + 1}..x{N_SPECIES} must be 0: only {len(names)} species named")
-        if abs(x[:len(names)].sum() - 1.0) > 1e-6:
-            problems.append(f"mole fractions x1..x{len(names)} sum to {x[:len(names)].sum():.6g}; "
-                            f"valid: 1 (within 1e-6)")
-        for n in names:
-            try:
-                lv.species_from_library(n)
-            except ValueError as err:
-                problems.append(f"species: {err}")
-        return problems
+        return oil_problems(self) + species_problems(self)
 
     def setup(self):
-        names = self._names()
-        self.species_data = [lv.species_from_library(n) for n in names]
-        x = np.array([getattr(self, f"x{k}") for k in range(1, len(names) + 1)])
+        self.species_data, x = species_data(self)
         M = np.array([s.M for s in self.species_data])
         oil = make_oil(self)
         rho = float(oil_props.density(oil, 0.5 * (self.T_liner_top + self.T_liner_bdc1)))
         self.fresh = rho * x * M / (x * M).sum()  # [kg/m^3] of each species
         self.liner = lv.make_liner(self.stroke, self.z_ocr, self.T_liner_top, self.T_liner_bdc1,
                                    math.pi * self.bore, n_z=int(self.n_stroke_nodes))
-        self.state = lv.initial_vapor_state(self.liner, len(names))
+        self.state = lv.initial_vapor_state(self.liner, len(x))
         self._x, self._t, self._phi = self.x_p, 0.0, self.phi_gap1
         self._cycle = (0.0, 0.0, 0.0)  # start time, evaporated at start, last cycle mean
-        self._rates = np.zeros((2, len(names)))
+        self._rates = np.zeros((2, len(x)))
 
     def step(self, t, h):
         h_in = np.array([getattr(self, f"h_liner{k}") for k in range(1, N_LINER_IN + 1)])

@@ -1,0 +1,78 @@
+"""The periodic state of the crown land's oil under a repeating engine cycle.
+
+The film on the crown land fills over many cycles (its oil's residence time), while each
+cycle moves it up and down the land.  The periodic state is the fixed point of the exact
+cycle map (one cycle of :func:`.crown_land.run` over the recorded drives), reached by
+exact cycles, compiled as one call each, accelerated by Anderson mixing of the last few
+cycle maps (Walker & Ni, SIAM J. Numer. Anal. 49 (2011) 1715): a mixed state with a
+negative mass is dropped for the plain cycle's.  The answer is a fixed point of the exact map, which conserves mass to
+round-off, so the periodic state's rates balance the supply as in a stepped run.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import crown_land as cl
+
+MAX_CYCLES = 20000
+#: cycle maps Anderson's mixing combines
+DEPTH = 5
+
+
+@dataclass
+class SettleReport:
+    state: cl.CrownState
+    cycles: int
+    converged: bool
+    change: float  # the last cycle's change of the film over the oil through the land
+
+
+def _vector(state: cl.CrownState, dy: float) -> np.ndarray:
+    """The held oil per circumference [kg/m]: the cells' and the bead's."""
+    return np.concatenate([(state.m * dy).ravel(), state.rim])
+
+
+def _state(x: np.ndarray, like: cl.CrownState, dy: float) -> cl.CrownState:
+    n = like.m.size
+    new = like.copy()
+    new.m, new.rim = x[:n].reshape(like.m.shape) / dy, x[n:].copy()
+    return new
+
+
+def settle(land: cl.CrownLand, state: cl.CrownState, drives, dts, tol: float,
+           max_cycles: int = MAX_CYCLES) -> SettleReport:
+    """The film that one cycle of ``drives`` (steps ``dts``) leaves as it found it, within
+    ``tol`` of the oil that passes through the land in the cycle (supply, or the film
+    itself when nothing is supplied)."""
+    rows = np.array([cl.step_row(land, d, dt) for d, dt in zip(drives, dts)])
+    dy = land.dy
+    supplied = float(sum(d.supply * dt for d, dt in zip(drives, dts))) / land.circumference
+    x = _vector(state, dy)
+    xs, gs = [], []  # iterates and their cycle maps
+    change = np.inf
+    for cycle in range(1, max_cycles + 1):
+        g = _vector(cl.run(land, _state(x, state, dy), rows), dy)
+        f = g - x
+        change = float(np.abs(f).sum()) / max(supplied, float(x.sum()), 1e-300)
+        if change <= tol:
+            return SettleReport(_state(g, state, dy), cycle, True, change)
+        xs.append(x), gs.append(g)
+        xs, gs = xs[-DEPTH - 1:], gs[-DEPTH - 1:]
+        x = _mixed(xs, gs)
+        if x is None or np.any(x < 0.0):
+            x = g
+    return SettleReport(_state(x, state, dy), max_cycles, False, change)
+
+
+def _mixed(xs, gs):
+    """Anderson's mix of the cycle maps: the combination of the last maps whose residuals
+    f = g - x cancel best in least squares (None with fewer than two)."""
+    if len(xs) < 2:
+        return None
+    F = np.array([g - x for x, g in zip(xs, gs)]).T
+    G = np.array(gs).T
+    dF, dG = np.diff(F, axis=1), np.diff(G, axis=1)
+    gamma, *_ = np.linalg.lstsq(dF, F[:, -1], rcond=None)
+    return G[:, -1] - dG @ gamma
