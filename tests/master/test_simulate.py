@@ -27,6 +27,9 @@ def test_writes_results_with_units_and_a_plot(run):
     assert units["EngineCycle.p_cyl"] == "Pa" and units["CrankKinematics.x_p"] == "m"
     assert len(cols["time"]) == 1441  # one cycle at 0.5 deg, both ends
     assert (run / "cycle.png").stat().st_size > 10_000
+    assert (run / "loc.png").stat().st_size > 10_000
+    assert sorted(p.name for p in run.iterdir()) == ["cycle.png", "cycles.csv", "loc.png",
+                                                      "timeseries.csv"]
 
 
 def test_master_through_fmi_equals_the_physics_in_process(run, fmu_dir):

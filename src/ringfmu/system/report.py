@@ -142,10 +142,10 @@ def plot_loc(table, path, title="") -> Path:
         key = f"LOC_{mech} [g/h]"
         if key in table:
             axes[0].plot(n, table[key], label=mech.replace("_", " "))
-    for path, key in (("crown land: throw-off", "crown_throw_off [g/h]"),
-                      ("crown land: evaporation", "crown_vaporization [g/h]")):
+    for label, key in (("crown land: throw-off", "crown_throw_off [g/h]"),
+                       ("crown land: evaporation", "crown_vaporization [g/h]")):
         if key in table:
-            axes[0].plot(n, table[key], "--", label=path)
+            axes[0].plot(n, table[key], "--", label=label)
     axes[0].set_ylabel("LOC [g/h]")
     axes[0].legend(loc="upper right")
     if "oil_land2 [mg]" in table:
