@@ -154,3 +154,33 @@ def test_the_crevice_coefficient_is_laminar_at_rest_and_grows_continuously_with_
     assert h[0] == pytest.approx(cl.NUSSELT_CREVICE * k / (2 * land.clearance), rel=1e-12)
     assert np.all(np.diff(h) >= 0.0)
     assert np.abs(np.diff(h)).max() < 0.01 * h[0]  # no jump at the laminar-turbulent crossing
+
+
+def _thrown_in_a_cycle(land, rpm, h0):
+    """A uniform film h0 flung by the piston alone through one cycle at 1 deg: the share of
+    it thrown off, and the crank angles [deg] at which it was."""
+    geom = kinematics.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
+    omega = rpm * math.pi / 30
+    theta = np.arange(720.0)
+    a = kinematics.piston_motion(geom, np.radians(theta), omega)[2]
+    st, at = _uniform(land, h0), []
+    for j in range(720):
+        before = st.thrown.sum()
+        st = cl.step(land, st, cl.CrownDrive(float(a[j]), 0.0, 0.0, 1e5, 450.0, 0.0),
+                     math.radians(1.0) / omega)
+        if st.thrown.sum() > before:
+            at.append(theta[j])
+    return st.thrown.sum() / (h0 * land.rho * land.height), np.array(at)
+
+
+def test_throw_off_takes_a_thick_film_near_tdc_and_more_of_it_at_higher_speed():
+    """Seed 001 §2.3: throw-off is set by the inertia force. A film must travel the land's
+    height within the deceleration near TDC (u = a h^2 / (3 nu), seed 000 Eq. 11) to reach
+    the fire edge: a few microns never do, tens of microns do, and faster engines fling more."""
+    land = _cold(T=450.0)
+    assert _thrown_in_a_cycle(land, 6000, 5e-6)[0] == 0.0
+    slow, at_slow = _thrown_in_a_cycle(land, 2000, 60e-6)
+    fast, at_fast = _thrown_in_a_cycle(land, 6000, 60e-6)
+    assert 0.0 < slow < fast < 1.0
+    for at in (at_slow, at_fast):  # after a TDC (0 or 360 deg), while the piston decelerates
+        assert np.all(at % 360.0 < 90.0)
