@@ -146,3 +146,19 @@ def test_a_subsystem_driven_by_a_recorded_cycle_equals_the_full_run(fmu_dir):
         assert driven["cycles"][0][key] == pytest.approx(full["cycles"][0][key], rel=1e-12), key
     with pytest.raises(ValueError, match="recorded at 2 deg"):
         cosim.Master(sc.subsystem(["GasNetwork"], step_deg=1.0), fmu_dir, driver=full["recording"])
+
+
+@pytest.mark.slow
+def test_every_oil_account_closes_to_1e9_over_1000_cycles(fmu_dir):
+    """Issue 24: the oil on the liner, the second land, the crown land and the evaporated
+    oil, each unit's account (held + passed on - supplied), drifts by under 1e-9 of the
+    oil through it from its first cycle to its 1000th, in the default scenario as a user
+    runs it (slow units at 10 deg, the fast units replayed)."""
+    sc = scenario.load(DEFAULT, fmu_dir)
+    rows = cosim.run(sc, fmu_dir=fmu_dir, cycles=1000, progress=False, trace_cycles=1)["cycles"]
+    first, last = rows[0], rows[-1]
+    for unit, through in (("RingLinerLubrication", "m_supplied"), ("OilTransport", "m_supplied"),
+                          ("CrownLand", "m_supplied"), ("LinerVaporization", "m_vap")):
+        drift = last[f"{unit}.m_balance@end"] - first[f"{unit}.m_balance@end"]
+        assert abs(drift) < 1e-9 * max(abs(last[f"{unit}.{through}@end"]), 1e-12), unit
+    assert last["CrownLand.m_supplied@end"] > 0.0
