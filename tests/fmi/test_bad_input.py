@@ -372,3 +372,35 @@ def test_a_charge_heated_out_of_its_gas_properties_fails_initialization(cycle):
     # 900 K at IVC and its stoichiometric heat: past 3000 K (physics test_engine_cycle)
     _initialization_fails(cycle, "past 3000 K", T_intake=900.0, q_fuel=1900.0)
     assert any("q_fuel = 1900 J" in m for m in cycle.errors())
+
+
+@pytest.fixture
+def crown(unit):
+    return unit("CrownLand")
+
+
+def test_a_crown_land_hotter_than_an_oil_species_critical_point_fails_initialization(crown):
+    """No surface tension above the critical temperature: the fire edge's hold is undefined."""
+    _initialization_fails(crown, "species 'docosane': no surface tension at 795 K", T_land1=795.0)
+
+
+def test_negative_oil_onto_the_crown_land_is_refused_and_its_oil_is_kept(crown):
+    crown.initialize(mdot_up_scrape=1e-5, p_crown=20e5)
+    crown.fmu.doStep(0.0, 1e-4)
+    before = crown.get("m_oil_crown")
+    assert _error_status(lambda: crown.set(mdot_reverse_oil=-1e-6)) == 3
+    assert any("mdot_reverse_oil = -1e-06 kg/s is outside the valid range" in m for m in crown.errors())
+    crown.fmu.doStep(1e-4, 1e-4)
+    assert crown.get("m_oil_crown") > before > 0.0
+
+
+def test_a_flooded_crown_land_warns_once_and_keeps_its_balance(crown):
+    """0.5 kg/s of oil fills the 0.35 mm crevice: the bridge to the liner is not resolved,
+    which the unit says in a warning; the oil stays accounted for."""
+    crown.initialize(mdot_up_scrape=0.5)
+    for k in range(3):
+        crown.fmu.doStep(k * 1e-4, 1e-4)
+    h_max, supplied, balance = crown.get("h_max", "m_supplied", "m_balance")
+    assert h_max > 0.35e-3 and supplied == pytest.approx(1.5e-4, rel=1e-9)
+    assert abs(balance) < 1e-12 * supplied
+    assert sum("fills the clearance c_land1" in m for s, m in crown.messages if s == 1) == 1

@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from pythonfmu.enums import Fmi2Status
 
 from ...physics import crown_land as cl
 from ...physics import crown_settle
@@ -70,6 +71,9 @@ def _interface():
         output("m_bead", "kg", "Oil in the bead at the fire edge", display_unit="g"),
         output("h_mean", "m", "Mean film on the land", display_unit="um"),
         output("h_edge", "m", "Film next to the fire edge", display_unit="um"),
+        output("h_max", "m", "Thickest film on the land (beyond c_land1 the crevice is bridged "
+               "to the liner, which the model does not resolve: a warning is logged)",
+               display_unit="um"),
         output("mdot_throw_off", "kg/s", "LOC: oil thrown off the fire edge (step mean)", **_FLOW),
         output("mdot_vap_crown", "kg/s", "LOC: oil evaporated from the land (step mean)", **_FLOW),
         output("mdot_loc_crown", "kg/s", "LOC through the crown land: thrown off + evaporated",
@@ -119,7 +123,7 @@ class CrownLand(RingSlave):
         self.state = cl.initial_state(self.land)
         self._rates = np.zeros(3)  # thrown, evaporated, returned [kg/s] over the last step
         self._record, self._recorded, self._settle_before, self._settle_cycles = [], 0.0, False, 0
-        self._settled = 0.0
+        self._settled, self._bridged = 0.0, False
         self._cycle = (0.0, 0.0, 0.0)  # start time, LOC at its start, last cycle's mean
 
     def _drive(self, values) -> cl.CrownDrive:
@@ -142,6 +146,13 @@ class CrownLand(RingSlave):
                                 (new.evaporated - self.state.evaporated).sum(),
                                 (new.returned - self.state.returned).sum()]) * circ / h
         self.state = new
+        thickest = float(new.m.sum(axis=1).max()) / self.land.rho
+        if thickest > self.c_land1 and not self._bridged:
+            self._bridged = True
+            self.log(f"crown land at t = {t + h:g} s: a film of {thickest:g} m fills the "
+                     f"clearance c_land1 = {self.c_land1:g} m (a bridge to the liner, not "
+                     f"resolved; the film is moved as if the gas channel were still open)",
+                     Fmi2Status.warning)
         self._record.append((h, values))  # keep the last whole cycle
         self._recorded += h
         period = 4.0 * math.pi / self.omega
@@ -183,7 +194,7 @@ class CrownLand(RingSlave):
         self.m_oil_crown = cl.film_mass(land, st)
         self.m_bead = float(st.rim.sum()) * circ
         h = st.m.sum(axis=1) / land.rho
-        self.h_mean, self.h_edge = float(h.mean()), float(h[-1])
+        self.h_mean, self.h_edge, self.h_max = float(h.mean()), float(h[-1]), float(h.max())
         self.mdot_throw_off, self.mdot_vap_crown, self.mdot_returned = (float(r) for r in self._rates)
         self.mdot_loc_crown = self.mdot_throw_off + self.mdot_vap_crown
         self.mdot_loc_crown_cycle = float(self._cycle[2])
