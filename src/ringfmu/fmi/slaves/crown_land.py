@@ -24,6 +24,7 @@ from ...physics import crown_land as cl
 from ...physics import crown_settle
 from ..interface import FmiError, input_, output, parameter
 from ..slave import RingSlave
+from . import last_cycle
 from .crank_kinematics import BORE
 from .oil_params import OIL, make_oil, oil_problems
 from .species_params import SPECIES, species_data, species_problems
@@ -153,11 +154,8 @@ class CrownLand(RingSlave):
                      f"clearance c_land1 = {self.c_land1:g} m (a bridge to the liner, not "
                      f"resolved; the film is moved as if the gas channel were still open)",
                      Fmi2Status.warning)
-        self._record.append((h, values))  # keep the last whole cycle
-        self._recorded += h
         period = 4.0 * math.pi / self.omega
-        while self._recorded - self._record[0][0] >= period * (1.0 - 1e-9):
-            self._recorded -= self._record.pop(0)[0]
+        self._recorded = last_cycle.keep(self._record, self._recorded, h, values, period)
         start, m0, _ = self._cycle
         loc = self._loc()
         if t + h - start >= period * (1.0 - 1e-9):
@@ -169,7 +167,7 @@ class CrownLand(RingSlave):
     def _settle(self, t):
         """The land's periodic state under the inputs of the last cycle (4 pi / omega)."""
         period = 4.0 * math.pi / self.omega
-        if self._recorded < period * (1.0 - 1e-6):
+        if not last_cycle.covers(self._recorded, period):
             raise FmiError(f"settle at t = {t:g} s: the unit has stepped {self._recorded:g} s of "
                            f"the engine cycle it settles over, 4 pi / omega = {period:g} s; valid: "
                            f"a rising edge after at least one whole cycle")

@@ -23,6 +23,7 @@ from ...physics import hybrid_flow, land_kernel, land_oil
 from ...physics.land_gas import CrossSection
 from ..interface import FmiError, input_, output, parameter
 from ..slave import RingSlave
+from . import last_cycle
 from .crank_kinematics import BORE
 from .oil_params import OIL, make_oil, oil_problems
 
@@ -212,11 +213,8 @@ class OilTransport(RingSlave):
         except ValueError as err:
             raise FmiError(f"oil transport at t = {t + h:g} s: {err}") from err
         self._used = used
-        self._record.append((h, values))  # keep the last whole cycle
-        self._recorded += h
         period = 4.0 * math.pi / self.omega
-        while self._recorded - self._record[0][0] >= period * (1.0 - 1e-9):
-            self._recorded -= self._record.pop(0)[0]
+        self._recorded = last_cycle.keep(self._record, self._recorded, h, values, period)
 
     def _settle(self, t):
         """The land's periodic state under the inputs of the last cycle (4 pi / omega)."""
@@ -224,7 +222,7 @@ class OilTransport(RingSlave):
 
         period = 4.0 * math.pi / self.omega
         recorded = self._recorded
-        if recorded < period * (1.0 - 1e-6):
+        if not last_cycle.covers(self._recorded, period):
             raise FmiError(f"settle at t = {t:g} s: the unit has stepped {recorded:g} s of the "
                            f"engine cycle it settles over, 4 pi / omega = {period:g} s; valid: a "
                            f"rising edge after at least one whole cycle")
