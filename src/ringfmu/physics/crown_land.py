@@ -102,9 +102,14 @@ class CrownLand:
     @functools.cached_property
     def sigma(self) -> float:
         """Surface tension of the fresh oil at the land's temperature [N/m]."""
-        M = np.array([s.M for s in self.species])
+        M = self.molar_masses
         x = self.fresh / M / (self.fresh / M).sum()
         return float(sum(xi * surface_tension(s.name, self.T) for xi, s in zip(x, self.species)))
+
+    @functools.cached_property
+    def molar_masses(self) -> np.ndarray:
+        """Of the species [g/mol]."""
+        return np.array([s.M for s in self.species])
 
     @functools.cached_property
     def coefficients(self) -> np.ndarray:
@@ -175,11 +180,12 @@ def bead_hold(land: CrownLand, a: float) -> float:
     return 0.5 * math.pi * r * r
 
 
-def crevice_coefficient(land: CrownLand, drive: CrownDrive) -> float:
+def crevice_coefficient(land: CrownLand, drive: CrownDrive, mu: float | None = None) -> float:
     """Heat transfer coefficient of the crevice's gas at the land [W/(m^2 K)]: the larger of
-    the laminar Nu = 4.86 and Gnielinski's turbulent Nu at the crevice's mean flow."""
+    the laminar Nu = 4.86 and Gnielinski's turbulent Nu at the crevice's mean flow (``mu``:
+    the gas's viscosity at T_gas, when the caller has it)."""
     _, cp, k = liner_vapor.air_properties(land.T, drive.p)
-    mu = float(gas_viscosity(drive.T_gas))
+    mu = float(gas_viscosity(drive.T_gas)) if mu is None else mu
     Re = (abs(drive.mdot_in) + abs(drive.mdot_out)) / (land.circumference * mu)  # 2 mdot_mean / (P mu)
     nu = NUSSELT_CREVICE
     if Re > 1000.0:
@@ -193,21 +199,20 @@ def step_row(land: CrownLand, drive: CrownDrive, dt: float) -> np.ndarray:
     """One step's coefficients for :func:`.crown_kernel.run` (its columns DT ... H_OVER_P_DT)."""
     rho_gas = drive.p / (R_GAS * drive.T_gas)
     per = land.circumference * rho_gas  # kg/s down -> m^2/s per circumference, + up
-    h_crevice = crevice_coefficient(land, drive)
+    mu = float(gas_viscosity(drive.T_gas))
+    h_crevice = crevice_coefficient(land, drive, mu)
     return np.array([dt, drive.a / (3.0 * land.nu), -drive.mdot_out / per, -drive.mdot_in / per,
                      bead_hold(land, drive.a), drive.supply / land.circumference,
-                     float(gas_viscosity(drive.T_gas)) / (land.nu * land.rho),
-                     h_crevice / drive.p * dt])
+                     mu / (land.nu * land.rho), h_crevice / drive.p * dt])
 
 
 def run(land: CrownLand, state: CrownState, rows: np.ndarray) -> CrownState:
     """The steps of ``rows`` (:func:`step_row` each) from ``state``: transport, throw-off,
     then evaporation in each."""
     new = state.copy()
-    M = np.array([s.M for s in land.species])
     status, j = crown_kernel.run(new.m, new.rim, rows, land.dy, land.rho, 1.0 / land.clearance,
-                                 land.fresh, land.coefficients, M, new.returned, new.thrown,
-                                 new.evaporated)
+                                 land.fresh, land.coefficients, land.molar_masses, new.returned,
+                                 new.thrown, new.evaporated)
     if status != crown_kernel.OK:
         r = rows[j]
         raise RuntimeError(f"the crown land's film needed more than {crown_kernel.MAX_SUBSTEPS} "
