@@ -123,6 +123,12 @@ def _lee_kesler_antoine(name, cas, Tb):
     return A, B, C
 
 
+def mass_fractions(species, chi) -> np.ndarray:
+    """Mass fractions of the species from their mole fractions ``chi`` [-]."""
+    xM = np.asarray(chi, dtype=float) * np.array([s.M for s in species])
+    return xM / xM.sum()
+
+
 def air_properties(T, p):
     """Density [kg/m^3], c_p [J/(kg K)] and conductivity [W/(m K)] of air at T [K], p [Pa].
 

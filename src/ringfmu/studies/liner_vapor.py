@@ -54,9 +54,8 @@ def run(cycle, params, n_cycles=1, ring_rpm=0.0, h_film=5e-6, T_top=None, quiet=
     T_top, T_bdc = p["T_liner_top"] + shift, p["T_liner_bdc1"] + shift
     species = [lv.species_from_library(n.strip()) for n in p["species"].split(",")]
     x = np.array([p[f"x{k}"] for k in range(1, len(species) + 1)])
-    M = np.array([s.M for s in species])
     oil = oil_props.from_viscosity_grades(p["nu40"], p["nu100"], p["rho40"], p["alpha0"])
-    fresh = float(oil_props.density(oil, 0.5 * (T_top + T_bdc))) * x * M / (x * M).sum()
+    fresh = float(oil_props.density(oil, 0.5 * (T_top + T_bdc))) * lv.mass_fractions(species, x)
     z_ocr = p["z_ocr"]
     liner = lv.make_liner(p["stroke"], z_ocr, T_top, T_bdc, math.pi * p["bore"])
     state = lv.initial_vapor_state(liner, len(species))

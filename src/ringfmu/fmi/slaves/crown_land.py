@@ -22,6 +22,7 @@ from pythonfmu.enums import Fmi2Status
 
 from ...physics import crown_land as cl
 from ...physics import crown_settle
+from ...physics import liner_vapor as lv
 from ..interface import FmiError, input_, output, parameter
 from ..slave import RingSlave
 from . import last_cycle
@@ -113,11 +114,10 @@ class CrownLand(RingSlave):
 
     def setup(self):
         species, x = species_data(self)
-        M = np.array([s.M for s in species])
         try:
             self.land = cl.CrownLand(self.h_land1, self.c_land1, math.pi * self.bore,
                                      int(self.n_cells), make_oil(self), tuple(species),
-                                     x * M / (x * M).sum(), self.T_land1)
+                                     lv.mass_fractions(species, x), self.T_land1)
             self.land.sigma  # the species must have a surface tension at the land's temperature
         except ValueError as err:
             raise FmiError(str(err)) from err

@@ -95,10 +95,9 @@ class LinerVaporization(RingSlave):
 
     def setup(self):
         self.species_data, x = species_data(self)
-        M = np.array([s.M for s in self.species_data])
         oil = make_oil(self)
         rho = float(oil_props.density(oil, 0.5 * (self.T_liner_top + self.T_liner_bdc1)))
-        self.fresh = rho * x * M / (x * M).sum()  # [kg/m^3] of each species
+        self.fresh = rho * lv.mass_fractions(self.species_data, x)  # [kg/m^3] of each species
         self.liner = lv.make_liner(self.stroke, self.z_ocr, self.T_liner_top, self.T_liner_bdc1,
                                    math.pi * self.bore, n_z=int(self.n_stroke_nodes))
         self.state = lv.initial_vapor_state(self.liner, len(x))
