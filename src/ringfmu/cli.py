@@ -26,10 +26,10 @@ def _build(args):
                  for f in sorted(SCENARIOS.glob("*.toml"), key=lambda f: f != DEFAULT)]
     pack = [s for s in scenarios if set(s.units) <= set(wiring.DEFAULT_SYSTEM)]
     print(ssp.write_ssp(Path(args.dest) / "RingPack.ssp", {u: paths[u] for u in wiring.DEFAULT_SYSTEM},
-                        wiring.CONNECTIONS, pack))
+                        wiring.connections(wiring.DEFAULT_SYSTEM), pack))
     engine = scenario.load(ENGINE_SYSTEM, args.dest)  # the ring pack in an engine: crankshaft, dynamometer
     print(ssp.write_ssp(Path(args.dest) / "EngineSystem.ssp", {u: paths[u] for u in engine.units},
-                        wiring.CONNECTIONS, [engine], name="EngineSystem"))
+                        wiring.connections(engine.units), [engine], name="EngineSystem"))
     return 0
 
 

@@ -425,3 +425,38 @@ def test_a_flooded_crown_land_warns_once_and_keeps_its_balance(crown):
     assert h_max > 0.35e-3 and supplied == pytest.approx(1.5e-4, rel=1e-9)
     assert abs(balance) < 1e-12 * supplied
     assert sum("fills the clearance c_land1" in m for s, m in crown.messages if s == 1) == 1
+
+
+@pytest.fixture
+def groove(unit):
+    return unit("SecondGroove")
+
+
+def test_a_ring_taller_than_its_groove_fails_initialization(groove):
+    _initialization_fails(groove, "height2 = 0.0025 m must be below groove_width2 = 0.0023 m",
+                          height2=2.5e-3)
+
+
+def test_a_ring_deeper_than_its_groove_fails_initialization(groove):
+    _initialization_fails(groove, "width2 - c_land2 = 0.0047 m (the ring inside the groove) must "
+                          "lie in (0, groove_depth2 = 0.004 m)", width2=5e-3)
+
+
+def test_groove_lift_beyond_the_clearance_is_refused_and_its_oil_kept(groove):
+    groove.initialize(mdot_from_land2=1e-5)
+    groove.fmu.doStep(0.0, 1e-4)
+    before = groove.get("m_oil_groove2")
+    groove.set(lift2=0.5e-3)
+    assert _error_status(lambda: groove.fmu.doStep(1e-4, 1e-4)) == 3
+    assert any("lift2 = 0.0005 m exceeds the axial clearance groove_width2 - height2 = 0.0003 m"
+               in m for m in groove.errors())
+    assert groove.get("m_oil_groove2") == before > 0.0
+    groove.set(lift2=0.0)
+    groove.fmu.doStep(1e-4, 1e-4)
+    assert groove.get("m_oil_groove2") > before
+
+
+def test_negative_oil_into_the_groove_is_refused_naming_the_range(groove):
+    groove.initialize()
+    assert _error_status(lambda: groove.set(mdot_from_land3=-1e-6)) == 3
+    assert any("mdot_from_land3 = -1e-06 kg/s is outside the valid range" in m for m in groove.errors())

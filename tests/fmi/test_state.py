@@ -28,6 +28,11 @@ def _drive(host, name, k):
         host.set(mdot_gap2=5e-5 if k < 40 else -3e-5, p_land2=3e5 if k < 40 else 0.5e5,
                  p_land3=1.5e5, mdot_gap3=3e-5, a_p=3000.0 * math.cos(k / 10.0),
                  mdot_supply=1e-5, mdot_supply_streak=6e-6, phi_supply=125.0, mdot_from_gap2=2e-6)
+    elif name == "SecondGroove":  # oil from both lands, the ring crosses its groove and back,
+        # gas out over each flank in turn
+        host.set(mdot_from_land2=2e-6, mdot_from_land3=5e-7, a_p=8000.0 * math.cos(k / 10.0),
+                 lift2=0.15e-3 * (1.0 - math.cos(k / 5.0)), mdot_upper2=-2e-5 if k < 40 else 1e-5,
+                 mdot_lower2=1e-5 if k < 40 else -2e-5)
     elif name == "CrownLand":  # oil from the ring, the crevice fills then empties, TDC's fling
         host.set(mdot_up_scrape=2e-6, mdot_topland=3e-3 if k < 40 else -2e-3, p_crown=40e5,
                  a_p=8000.0 * math.cos(k / 10.0))

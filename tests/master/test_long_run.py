@@ -8,6 +8,8 @@ import pytest
 from ringfmu.master import cosim
 from ringfmu.system import scenario
 
+from . import handover
+
 DEFAULT = Path(__file__).resolve().parents[2] / "scenarios" / "isuzu_4jj1_2000rpm.toml"
 UNITS = ["CrankKinematics", "EngineCycle", "GasNetwork", "OilTransport", "LinerVaporization"]
 
@@ -167,26 +169,12 @@ def test_every_oil_account_closes_to_1e9_over_1000_cycles(fmu_dir, name):
     first, last = res["cycles"][0], res["cycles"][-1]
     accounts = [("RingLinerLubrication", "m_supplied"), ("OilTransport", "m_supplied"),
                 ("CrownLand", "m_supplied"), ("LinerVaporization", "m_vap")]
-    if "ThirdLand" in sc.units:
-        accounts.append(("ThirdLand", "m_supplied"))
+    accounts += [(u, "m_supplied") for u in ("ThirdLand", "SecondGroove") if u in sc.units]
     for unit, through in accounts:
         drift = last[f"{unit}.m_balance@end"] - first[f"{unit}.m_balance@end"]
         assert abs(drift) < 1e-9 * max(abs(last[f"{unit}.{through}@end"]), 1e-12), unit
     assert last["CrownLand.m_supplied@end"] > 0.0
     if "ThirdLand" not in sc.units:
         return
-    # what each land was handed, from the cycle means of the rates (the replayed fast
-    # units' own running totals stop with their reference cycle)
-    period, slow_step = 4.0 * np.pi / sc.speed, np.radians(sc.slow_step_deg) / sc.speed  # [s]
-    handed = lambda *keys: sum(r[k] for r in res["cycles"] for k in keys) * period  # noqa: E731
-    sent = {"down": handed("RingLinerLubrication.mdot_to_land3", "OilTransport.mdot_release_gap2"),
-            "up": handed("RingLinerLubrication.mdot_to_land2", "ThirdLand.mdot_up_gap2",
-                         "ThirdLand.mdot_up_groove2")}
-    got = {"down": last["ThirdLand.m_supplied@end"], "up": last["OilTransport.m_supplied@end"]}
-    cols = res["columns"]
-    flows = {"down": cols["OilTransport.mdot_release_gap2"],
-             "up": cols["ThirdLand.mdot_up_gap2"] + cols["ThirdLand.mdot_up_groove2"]}
-    for way in ("down", "up"):
-        in_flight = np.abs(flows[way]).max() * slow_step
-        assert abs(got[way] - sent[way]) <= in_flight * (1 + 1e-9) + 1e-9 * sent[way], way
+    handover.check(sc, res)
     assert last["ThirdLand.m_up@end"] + last["ThirdLand.m_up_groove2@end"] > 0.0

@@ -8,6 +8,8 @@ import pytest
 from ringfmu.master import cosim
 from ringfmu.system import scenario
 
+from . import handover
+
 SCENARIOS = sorted((Path(__file__).resolve().parents[2] / "scenarios").glob("*.toml"))
 
 
@@ -59,22 +61,12 @@ def test_scenario_runs_a_whole_cycle_with_every_unit(fmu_dir, path):
         assert abs(last["CrownLand.m_balance@end"]) < 1e-12
         sent = last["RingLinerLubrication.m_loc_scraped@end"] + last["OilTransport.m_loc@end"]
         assert last["CrownLand.m_supplied@end"] == pytest.approx(sent, rel=1e-9, abs=1e-18)
-    if "ThirdLand.m_balance@end" in last:  # the two lands pass their oil through gap 2
-        assert abs(last["ThirdLand.m_balance@end"]) < 1e-12
-        # one of the two ways (the one against the coupling order) comes one slow step
-        # late: at most that step's flow is on its way
-        slow_step = np.radians(sc.slow_step_deg) / sc.speed  # [s]
-        cols = res["columns"]
-        flows = {"down": cols["OilTransport.mdot_release_gap2"],
-                 "up": cols["ThirdLand.mdot_up_gap2"] + cols["ThirdLand.mdot_up_groove2"]}
-        sent = {"down": last["RingLinerLubrication.m_to_land3@end"] + last["OilTransport.m_released_gap2@end"],
-                "up": (last["RingLinerLubrication.m_to_land2@end"] + last["ThirdLand.m_up@end"]
-                       + last["ThirdLand.m_up_groove2@end"])}
-        got = {"down": last["ThirdLand.m_supplied@end"], "up": last["OilTransport.m_supplied@end"]}
-        for way in ("down", "up"):
-            in_flight = np.abs(flows[way]).max() * slow_step
-            assert abs(got[way] - sent[way]) <= in_flight * (1 + 1e-9) + 1e-9 * sent[way] + 1e-18, way
-        assert sent["down"] > 0.0 and sent["up"] > 0.0
+    for unit in ("ThirdLand", "SecondGroove"):  # the lands and groove 2 pass oil on
+        if f"{unit}.m_balance@end" in last:
+            assert abs(last[f"{unit}.m_balance@end"]) < 1e-12, unit
+    handed = handover.check(sc, res)
+    if "ThirdLand" in sc.units:
+        assert handed["ThirdLand"] > 0.0 and handed["OilTransport"] > 0.0
 
 
 @pytest.mark.slow

@@ -191,6 +191,8 @@ def cycle_difference(a, b, keys, index):
 #: (1e-3) of any LOC from 1 mg/h up (seed 000's least is 0.085 g/h), so it only lets a
 #: LOC that is all but nil end the run
 LOC_FLOOR = 1e-6 / 3.6e6
+#: rounds of settles at most, while the oil the settling units pass each other changes
+ROUNDS = 4
 
 
 def settle_stages(names, links) -> list[list[str]]:
@@ -253,11 +255,14 @@ class Equilibrium:
     oil) settles one cycle after it, on a cycle of its settled outputs: settled together,
     it took the inputs from before and held its heavy species' slow filling.  Units that
     feed each other (the second and third lands through the second ring gap) settle in
-    turn, twice over (:func:`settle_stages`).  The
-    run then stops at the end of the first cycle after the last settle at which the
-    watched per-cycle means
-    (the LOC by mechanism) repeat the cycle before within ``tol`` of their total, or
-    by under ``LOC_FLOOR``: a LOC that is all but nil (1e-9 g/h beside a 10 g/h supply) can
+    turn, twice over (:func:`settle_stages`); where the oil they hand each other (the
+    cycle means of the outputs linking two settling units) does not repeat within ``tol``
+    of itself the cycle after, they all settle once more on it, up to ``ROUNDS`` rounds
+    (land 3 filled by 1.5 % a cycle after the second land, the third and groove 2 had
+    settled twice each at the throttled seed 004 load).  The run then stops at the end
+    of the first cycle after the last settle at which that oil repeats and the watched
+    per-cycle means (the LOC by mechanism) repeat the cycle before within ``tol`` of their
+    total, or by under ``LOC_FLOOR``: a LOC that is all but nil (1e-9 g/h beside a 10 g/h supply) can
     creep by more than ``tol`` of itself for hundreds of cycles while the land's balance
     is closed to 1e-7, and no measurement tells such changes apart.
     """
@@ -271,6 +276,12 @@ class Equilibrium:
                       and u.variables["settle"].type == "Boolean"]
         self.order = settle_stages([u.name for u in self.units], master.ex.links)
         self.stages = len(self.order)
+        # what the settling units hand each other (the lands' and groove 2's oil): settled
+        # one after the other, the last one's change reaches the others only by stepping
+        settling = {u.name for u in self.units}
+        self.handed = sorted({(s.name, o) for s, o, d, _ in master.ex.links
+                              if s.name in settling and d.name in settling and s is not d})
+        self.rounds = 1
         # units driven by a recorded cycle, none feeding another (a sweep's oil transport):
         # their inputs repeat from the first cycle on, so they can settle after it
         self.driven = master.driver is not None and not master.ex.links
@@ -292,6 +303,13 @@ class Equilibrium:
             st.settle_cycle = st.cycle
         if st.settle_cycle is None:
             return
+        if (self.handed and self.rounds < ROUNDS and st.cycle == st.settle_cycle + self.stages + 1
+                and not self._repeats(st, self.handed, self.tol)):
+            # the oil they pass on still moves: all of them settle once more, on it
+            self.rounds += 1
+            st.settle_cycle = st.cycle
+            st.events.append((st.cycle, f"equilibrium: the oil the settled units pass on "
+                                        f"still changes; round {self.rounds} of their settles"))
         stage = st.cycle - st.settle_cycle  # this cycle's settle stage, the last one's off
         self._set(stage - 1, False)
         if stage < self.stages:
@@ -315,5 +333,13 @@ class Equilibrium:
             return False
         a, b = st.rows[-2], st.rows[-1]
         total = sum(abs(b.get(k, 0.0)) for k in self.watched)
-        return all(abs(b.get(k, 0.0) - a.get(k, 0.0)) <= self.tol * total + LOC_FLOOR
-                   for k in self.watched)
+        return (all(abs(b.get(k, 0.0) - a.get(k, 0.0)) <= self.tol * total + LOC_FLOOR
+                    for k in self.watched) and self._repeats(st, self.handed, self.tol))
+
+    @staticmethod
+    def _repeats(st, keys, tol) -> bool:
+        """The cycle means of ``keys`` repeat the cycle before within tol of themselves
+        (or by under LOC_FLOOR)."""
+        a, b = st.rows[-2], st.rows[-1]
+        return all(abs(b.get(k, 0.0) - a.get(k, 0.0)) <= tol * abs(b.get(k, 0.0)) + LOC_FLOOR
+                   for k in keys)

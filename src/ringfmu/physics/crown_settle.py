@@ -4,7 +4,7 @@ The film on the crown land fills over many cycles (its oil's residence time), wh
 cycle moves it up and down the land.  The periodic state is the fixed point of the exact
 cycle map (one cycle of :func:`.crown_land.run` over the recorded drives), reached by
 exact cycles, compiled as one call each, accelerated by Anderson mixing of the last few
-cycle maps (Walker & Ni, SIAM J. Numer. Anal. 49 (2011) 1715): a mixed state with a
+cycle maps (:mod:`.anderson`): a mixed state with a
 negative mass is dropped for the plain cycle's.  The answer is a fixed point of the exact map, which conserves mass to
 round-off, so the periodic state's rates balance the supply as in a stepped run.
 """
@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import anderson
 from . import crown_land as cl
 
 MAX_CYCLES = 20000
@@ -64,19 +65,8 @@ def settle(land: cl.CrownLand, state: cl.CrownState, drives, dts, tol: float,
             return SettleReport(_state(g, state, dy), cycle, True, change)
         xs.append(x), gs.append(g)
         xs, gs = xs[-DEPTH - 1:], gs[-DEPTH - 1:]
-        x = _mixed(xs, gs)
+        x = anderson.mix(xs, gs)
         if x is None or np.any(x < 0.0):
             x = g
     return SettleReport(_state(x, state, dy), max_cycles, False, change)
 
-
-def _mixed(xs, gs):
-    """Anderson's mix of the cycle maps: the combination of the last maps whose residuals
-    f = g - x cancel best in least squares (None with fewer than two)."""
-    if len(xs) < 2:
-        return None
-    F = np.array([g - x for x, g in zip(xs, gs)]).T
-    G = np.array(gs).T
-    dF, dG = np.diff(F, axis=1), np.diff(G, axis=1)
-    gamma, *_ = np.linalg.lstsq(dF, F[:, -1], rcond=None)
-    return G[:, -1] - dG @ gamma

@@ -227,14 +227,16 @@ class LandFlows:
 
 def drive_for(land: Land, weights, predictor, flows: LandFlows, oil, T_oil, a_p, supply_mass,
               x_supply, x_in, x_out, widths, groove_open, memo: FieldMemo | None = None,
-              streak_mass=None, gap_mass=(0.0, 0.0, 0.0), upper_flank=False):
+              streak_mass=None, gap_mass=(0.0, 0.0, 0.0), upper_flank=False, flank_mass=0.0):
     """The :class:`~.land_oil.Drive` of one step and whether the predictor was used
     (the gas field from ``memo`` when given, a :class:`FieldMemo` of the same land).
 
     supply_mass [kg/s] reaches the land; streak_mass [kg/s] of it at x_supply (behind the
     oil control ring gap), the rest evenly around the land (None: all of it at x_supply);
     gap_mass [kg/s] (3,) comes in through the upper and the lower gap from the land
-    beyond, and from below over the lower ring's upper flank; upper_flank: the gas
+    beyond, and from below over the lower ring's upper flank; flank_mass [kg/s] from
+    above over the upper ring's lower flank (out of its groove), evenly along the top
+    row as the even supply; upper_flank: the gas
     leaving over the upper ring's lower flank takes the oil with it (land_oil.Drive).
     widths [m]: the running (hot) end gaps of the upper and lower rings and the streak's
     width (the oil control ring's running gap), centred at x_in, x_out and x_supply [m].
@@ -258,6 +260,6 @@ def drive_for(land: Land, weights, predictor, flows: LandFlows, oil, T_oil, a_p,
                   nu_oil=mu_oil / rho_oil, a_p=a_p, supply=point / oil.rho0,
                   supply_at=land.opening(x_supply, w_streak), gap_in=gap_in, gap_out=gap_out,
                   groove_open=groove_open,
-                  supply_even=(supply_mass - point) / oil.rho0,
+                  supply_even=(supply_mass - point + flank_mass) / oil.rho0,
                   gap_supply=tuple(m / oil.rho0 for m in gap_mass), upper_flank=upper_flank)
     return drive, used

@@ -106,6 +106,16 @@ def third_land(d: Description) -> dict:
     return _land_oil(d, 3, "3")
 
 
+def second_groove(d: Description) -> dict:
+    ring, groove = d["ring2"], d["groove2"]
+    return {"bore": d["engine"]["bore"], "groove_width2": groove["width"],
+            "groove_depth2": groove["depth"], "height2": ring["height"], "width2": ring["width"],
+            "c_land2": d["land2"]["clearance"], **_oil(d),
+            # the groove's oil between the lands that bound it
+            "T_groove2": 0.5 * (d["land2"]["temperature"] + d["land3"]["temperature"]),
+            "omega": d["engine"]["speed"]}
+
+
 def _species(d: Description) -> dict:
     p = {"species": ", ".join(d.species)}
     p.update({f"x{k}": d.fractions[k - 1] if k <= len(d.fractions) else 0.0 for k in range(1, 7)})
@@ -139,6 +149,7 @@ DERIVED = {
     "RingLinerLubrication": ring_liner_lubrication,
     "OilTransport": oil_transport,
     "ThirdLand": third_land,
+    "SecondGroove": second_groove,
     "CrownLand": crown_land,
     "LinerVaporization": liner_vaporization,
     "Crankshaft": lambda d: {"bore": d["engine"]["bore"]},

@@ -45,6 +45,13 @@ def summary(result) -> list[str]:
                      f"released {rate('mdot_release'):.4g} g/h, up onto the second land through "
                      f"the second ring gap {rate('mdot_up_gap2'):.4g} g/h and groove 2 "
                      f"{rate('mdot_up_groove2'):.4g} g/h")
+    if "SecondGroove.m_oil_groove2" in cols:
+        rate = lambda key: np.mean(cols[f"SecondGroove.{key}"][last]) * 3.6e6
+        lines.append(f"groove 2: {cols['SecondGroove.m_oil_groove2'][-1] * 1e6:.4g} mg of oil "
+                     f"({cols['SecondGroove.fill2'][-1]:.3g} of its free volume), out onto the "
+                     f"second land {rate('mdot_to_land2'):.4g} g/h and the third "
+                     f"{rate('mdot_to_land3'):.4g} g/h, of which ring pumping "
+                     f"{rate('mdot_pumped2'):.4g} g/h")
     if "LinerVaporization.mdot_vap" in cols:
         vap = lambda key: np.mean(cols[f"LinerVaporization.{key}"][last]) * 3.6e6
         lines.append(f"liner vaporization {vap('mdot_vap'):.4g} g/h (below the dry region "

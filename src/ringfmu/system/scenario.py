@@ -166,7 +166,7 @@ def load(path, fmu_dir="fmus") -> Scenario:
         raise ScenarioError(f"{path}: [system] units = {listed!r} must list units, each once")
     files = _foreign_fmus(path, system.get("fmus", {}), listed)
     known = interfaces(listed, fmu_dir, files)
-    connections = wiring.CONNECTIONS + _connections(path, system.get("connections", []), known)
+    connections = wiring.connections(listed) + _connections(path, system.get("connections", []), known)
     derived = derive.unit_parameters(desc, listed)
     for unit, values in derived.items():
         missing = sorted(set(values) - set(known[unit][0]))

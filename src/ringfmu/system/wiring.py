@@ -6,7 +6,7 @@ scenario and the .ssp, and knows nothing of the ring pack itself)."""
 DEFAULT_SYSTEM = ("CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics",
                   "RingLinerLubrication", "OilTransport", "CrownLand", "LinerVaporization")
 #: units that may step slower than the crank-angle step and take replayed inputs
-SLOW_UNITS = ("OilTransport", "ThirdLand", "CrownLand", "LinerVaporization")
+SLOW_UNITS = ("OilTransport", "ThirdLand", "SecondGroove", "CrownLand", "LinerVaporization")
 #: the coupling of the present units: (source unit, output, target unit, input)
 CONNECTIONS = (
     ("CrankKinematics", "theta", "EngineCycle", "theta"),
@@ -47,6 +47,16 @@ CONNECTIONS = (
     ("OilTransport", "mdot_release_gap2", "ThirdLand", "mdot_from_gap2"),
     ("ThirdLand", "mdot_up_gap2", "OilTransport", "mdot_from_gap2"),
     ("ThirdLand", "mdot_up_groove2", "OilTransport", "mdot_from_groove2"),
+    # groove 2's oil (a scenario that lists SecondGroove): in from both lands, squeezed out
+    # by the ring and dragged out by the gas onto both
+    ("CrankKinematics", "a_p", "SecondGroove", "a_p"),
+    ("RingDynamics", "lift2", "SecondGroove", "lift2"),
+    *((("GasNetwork", q, "SecondGroove", q) for q in ("mdot_upper2", "mdot_lower2", "p_behind2"))),
+    ("GasNetwork", "T_gas_land2", "SecondGroove", "T_gas"),
+    ("OilTransport", "mdot_release_groove2", "SecondGroove", "mdot_from_land2"),
+    ("ThirdLand", "mdot_up_groove2", "SecondGroove", "mdot_from_land3"),
+    ("SecondGroove", "mdot_to_land2", "OilTransport", "mdot_from_groove2"),
+    ("SecondGroove", "mdot_to_land3", "ThirdLand", "mdot_from_groove2"),
     # the crown land: what the top ring scrapes up and the reverse gas carries up its gap,
     # moved by the crevice's gas and the piston's inertia
     ("CrankKinematics", "a_p", "CrownLand", "a_p"),
@@ -67,6 +77,16 @@ CONNECTIONS = (
     ("CrankKinematics", "v_p", "Crankshaft", "v_p"),
     *((("RingLinerLubrication", f"P_fric{i}", "Crankshaft", f"P_fric{i}") for i in (1, 2, 3))),
 )
+
+#: connections a present unit takes the place of: groove 2, when it holds oil, passes on
+#: what the third land's gas carries into it (without it, straight onto the second land)
+BYPASSED = {("ThirdLand", "mdot_up_groove2", "OilTransport", "mdot_from_groove2"): "SecondGroove"}
+
+
+def connections(units) -> tuple:
+    """:data:`CONNECTIONS` for a system of ``units``, less those a present unit replaces."""
+    return tuple(c for c in CONNECTIONS if BYPASSED.get(c) not in units)
+
 
 #: the unit outputs giving LOC per mechanism [kg/s]
 LOC_SOURCES = {"up_scraping": "RingLinerLubrication.mdot_up_scrape1",
@@ -90,6 +110,10 @@ CYCLE_COLUMNS = {
     "oil_land3 [mg]": ("ThirdLand.m_oil_land3@end", 1e6),
     "up_gap2 [g/h]": ("ThirdLand.mdot_up_gap2", 3.6e6),
     "up_groove2 [g/h]": ("ThirdLand.mdot_up_groove2", 3.6e6),
+    # groove 2's oil (SecondGroove): held, and out onto the second land and the third
+    "oil_groove2 [mg]": ("SecondGroove.m_oil_groove2@end", 1e6),
+    "groove2_to_land2 [g/h]": ("SecondGroove.mdot_to_land2", 3.6e6),
+    "groove2_to_land3 [g/h]": ("SecondGroove.mdot_to_land3", 3.6e6),
     "imep [bar]": ("EngineCycle.imep@end", 1e-5),
 }
 #: conserved quantities at the end of each cycle, reported as their drift from the first
@@ -98,7 +122,8 @@ BALANCES = {"oil_balance_land2_drift [kg]": "OilTransport.m_balance@end",
              "oil_balance_liner_drift [kg]": "RingLinerLubrication.m_balance@end",
              "oil_balance_vapor_drift [kg]": "LinerVaporization.m_balance@end",
              "oil_balance_crown_drift [kg]": "CrownLand.m_balance@end",
-             "oil_balance_land3_drift [kg]": "ThirdLand.m_balance@end"}
+             "oil_balance_land3_drift [kg]": "ThirdLand.m_balance@end",
+             "oil_balance_groove2_drift [kg]": "SecondGroove.m_balance@end"}
 #: gas in the network minus what came from the cylinder and left as blow-by: constant
 GAS_BALANCE = ("GasNetwork.m_network@end", "GasNetwork.m_from_cylinder@end", "GasNetwork.m_blowby@end")
 

@@ -20,8 +20,9 @@ above the upper ring and where oil comes in through a gap:
   oil comes through the second ring gap (``mdot_from_gap2``), and gas flowing up through
   that gap (the throttled engine's intake, the lands' pressures reversed) carries its oil
   up onto the second land (seed 000 §5: the path past the second ring at throttled
-  load), and so does gas leaving over the second ring's lower flank into groove 2, which
-  holds no oil and passes it on (``mdot_up_groove2``).  The predictor was trained on the top ring gap's jet onto the second land
+  load), and so does gas leaving over the second ring's lower flank into groove 2
+  (``mdot_up_groove2``: onto the second land at once, or into the SecondGroove unit where
+  the system has it, whose oil comes back over that flank as ``mdot_from_groove2``).  The predictor was trained on the top ring gap's jet onto the second land
   (seed 000 Fig. 10); the third land takes the pressure-driven flow everywhere.
 
 Defaults: the lands of the GasNetwork unit (second: 6 mm high, 0.30 mm clearance, 0.3 mm
@@ -66,7 +67,7 @@ class LandRole:
     up_mass: str
     up_text: str
     #: (input, where it enters: 0 the upper gap, 1 the lower gap, 2 over the lower
-    #: ring's upper flank, description)
+    #: ring's upper flank, 3 over the upper ring's lower flank, description)
     inflows: tuple
     predictor: bool
     land: tuple
@@ -110,7 +111,9 @@ SECOND = LandRole(2, "crown", "mdot_loc_gap1", "m_loc", "LOC: oil carried up thr
 THIRD = LandRole(3, "land2", "mdot_up_gap2", "m_up", "Oil carried up through the second ring "
                  "gap onto the second land",
                  (("mdot_from_gap2", 0, "Oil coming down through the second ring gap from the "
-                   "second land (OilTransport's mdot_release_gap2)"),),
+                   "second land (OilTransport's mdot_release_gap2)"),
+                  ("mdot_from_groove2", 3, "Oil out of groove 2 over the second ring's lower "
+                   "flank, evenly along the land's top row (SecondGroove's mdot_to_land3)")),
                  False, (5.0e-3, 0.25e-3, 0.3e-3, 430.0), (0.7e-3, 0.5e-3), 0.30e-3,
                  upper_flank=True)
 
@@ -198,8 +201,8 @@ def _interface(r: LandRole):
         output(r.up_rate, "kg/s", r.up_text, **_FLOW),
         output(r.up_mass, "kg", f"Oil carried up through ring {up}'s gap since t = 0", display_unit="g"),
         *((output(f"mdot_up_groove{up}", "kg/s", f"Oil the gas carries up over ring {up}'s lower "
-                  f"flank into groove {up}, and on over its upper flank onto land {up} (the "
-                  f"groove holds none)", **_FLOW),
+                  f"flank into groove {up} (held there by SecondGroove, else straight on over its "
+                  f"upper flank onto land {up})", **_FLOW),
            output(f"m_up_groove{up}", "kg", f"Oil carried up into groove {up} since t = 0",
                   display_unit="g")) if r.upper_flank else ()),
         output("m_released", "kg", "Oil released to the lower region since t = 0", display_unit="g"),
@@ -293,14 +296,15 @@ class LandOil(RingSlave):
         v = dict(zip(DRIVE_INPUTS, values))
         x = lambda phi: phi / 360.0 * self.land.circumference
         flows = hybrid_flow.LandFlows(*(v[k] for k in DRIVE_INPUTS[:7]))
-        inflow = [0.0, 0.0, 0.0]
+        inflow = [0.0, 0.0, 0.0, 0.0]
         for (_, where, _), value in zip(self.role.inflows, values[len(DRIVE_INPUTS):]):
             inflow[where] = value
         return hybrid_flow.drive_for(
             self.land, self.weights, self.predictor, flows, self.oil, v["T_oil"], v["a_p"],
             v["mdot_supply"], x(v["phi_supply"]), x(v["phi_gap1"]), x(v["phi_gap2"]),
             self._widths(), 1.0 - v["lift2"] / self._role("clearance2"), self.fields,
-            min(v["mdot_supply_streak"], v["mdot_supply"]), tuple(inflow), self.role.upper_flank)
+            min(v["mdot_supply_streak"], v["mdot_supply"]), tuple(inflow[:3]), self.role.upper_flank,
+            inflow[3])
 
     def step(self, t, h):
         if self.mdot_supply_streak > self.mdot_supply * (1.0 + 1e-9) + 1e-30:
