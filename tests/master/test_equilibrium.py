@@ -128,7 +128,7 @@ def test_a_loc_that_is_all_but_nil_counts_as_repeating_a_real_one_must_repeat():
 
     key = ("OilTransport", "mdot_loc_gap1")
     eq = Equilibrium.__new__(Equilibrium)
-    eq.on, eq.tol, eq.watched, eq.stages = True, TOL, [key], 1
+    eq.on, eq.tol, eq.watched, eq.stages, eq.handed = True, TOL, [key], 1, []
     cycle = lambda a, b: SimpleNamespace(settle_cycle=2, cycle=10, rows=[{key: a}, {key: b}])  # noqa: E731
     assert eq.reached(cycle(4.26e-16, 4.24e-16))
     assert not eq.reached(cycle(1.0e-6, 1.0e-6 * (1 + 3 * TOL)))  # 3.6 g/h, 0.3 % apart
@@ -157,3 +157,37 @@ def test_units_that_feed_each_other_settle_in_turn_twice_and_those_they_feed_aft
     assert settle_stages(["CrownLand", "OilTransport"], links[2:]) == [["OilTransport"], ["CrownLand"]]
     for a, b in zip(stages, stages[1:]):
         assert not set(a) & set(b)
+
+
+def test_units_settle_again_while_the_oil_they_hand_each_other_changes():
+    """After the stages, the cycle means linking two settling units (the land's release
+    into groove 2, say) must repeat within tol of themselves: while they do not, the
+    units settle once more (up to ROUNDS rounds), and the run is not in equilibrium."""
+    from types import SimpleNamespace as NS
+
+    from ringfmu.master.strategies import ROUNDS, Equilibrium
+
+    calls = []
+    fmu = NS(setBoolean=lambda vr, v: calls.append((vr, v)), setReal=lambda vr, v: None)
+    settle = NS(causality="input", type="Boolean", valueReference=7)
+    units = [NS(name=n, variables={"settle": settle}, fmu=fmu) for n in ("Land", "Groove")]
+    links = [(units[0], "to_groove", units[1], 1), (units[1], "to_land", units[0], 2)]
+    master = NS(units=units, ex=NS(links=links), replay=NS(on=True), driver=None)
+    eq = Equilibrium(master, True, 1e-3, ["Land.loc"])
+    assert eq.handed == [("Groove", "to_land"), ("Land", "to_groove")]
+    st = NS(replaying=True, since_check=1, settle_cycle=None, cycle=0, events=[], rows=[])
+    row = lambda handed: {("Land", "loc"): 1.0, ("Groove", "to_land"): 5.0,  # noqa: E731
+                          ("Land", "to_groove"): handed}
+    for handed in [1.0] * (eq.stages + 1) + [1.1]:  # the oil still changes after the stages
+        st.rows.append(row(handed))
+        eq.end_of_cycle(st)
+        st.cycle += 1
+    st.cycle -= 1
+    assert eq.rounds == 2 and st.settle_cycle == st.cycle
+    assert "round 2" in st.events[-2][1] and not eq.reached(st)
+    for _ in range(eq.stages + 1):  # the second round, then the oil repeats
+        st.cycle += 1
+        st.rows.append(row(1.1))
+        eq.end_of_cycle(st)
+    assert eq.rounds == 2 and eq.reached(st)
+    assert ROUNDS >= 2

@@ -316,8 +316,8 @@ class Equilibrium:
             names = self._set(stage, True)
             st.events.append((st.cycle, f"equilibrium: {', '.join(names)} "
                                         f"settle{'s' if len(names) == 1 else ''} on the "
-                                        + ("replayed cycle" if stage == 0 else
-                                           "cycle of the settled units before them")))
+                                        + ("replayed cycle" if stage == 0 and self.rounds == 1
+                                           else "cycle of the settled units before them")))
 
     def _set(self, stage: int, value: bool) -> list[str]:
         names = self.order[stage] if 0 <= stage < self.stages else []

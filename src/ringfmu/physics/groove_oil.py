@@ -42,7 +42,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from . import anderson
-from .land_kernel import BETA_CAP, shear_factor
+from .land_kernel import shear_factor  # Eq. 15, beta held at land_kernel.BETA_CAP
 
 UP, DOWN = 0, 1
 #: the layers: each flank's clearance (under or over the ring) and back

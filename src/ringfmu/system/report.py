@@ -15,6 +15,11 @@ def _display(values, unit, display):
     return values * factor + offset
 
 
+def _g_per_h(cols, last, unit: str):
+    """The mean over the last cycle of one of ``unit``'s rates [kg/s], in g/h, by name."""
+    return lambda key: float(np.mean(cols[f"{unit}.{key}"][last])) * 3.6e6
+
+
 def summary(result) -> list[str]:
     """Lines describing the last cycle: peak pressures and their angles, blow-by."""
     cols = result["columns"]
@@ -34,26 +39,26 @@ def summary(result) -> list[str]:
     if "EngineCycle.imep" in cols:
         lines.append(f"IMEP {cols['EngineCycle.imep'][-1] / 1e5:.2f} bar")
     if "OilTransport.m_oil_land2" in cols:
-        rate = lambda key: np.mean(cols[f"OilTransport.{key}"][last]) * 3.6e6
+        rate = _g_per_h(cols, last, "OilTransport")
         lines.append(f"second land: {cols['OilTransport.m_oil_land2'][-1] * 1e6:.4g} mg of oil, "
                      f"supplied {rate('mdot_supplied'):.4g} g/h, released {rate('mdot_release'):.4g} g/h, "
                      f"LOC through the top ring gap {rate('mdot_loc_gap1'):.4g} g/h")
     if "ThirdLand.m_oil_land3" in cols:
-        rate = lambda key: np.mean(cols[f"ThirdLand.{key}"][last]) * 3.6e6
+        rate = _g_per_h(cols, last, "ThirdLand")
         lines.append(f"third land: {cols['ThirdLand.m_oil_land3'][-1] * 1e6:.4g} mg of oil, "
                      f"supplied {rate('mdot_supplied'):.4g} g/h (second ring and second land), "
                      f"released {rate('mdot_release'):.4g} g/h, up onto the second land through "
                      f"the second ring gap {rate('mdot_up_gap2'):.4g} g/h and groove 2 "
                      f"{rate('mdot_up_groove2'):.4g} g/h")
     if "SecondGroove.m_oil_groove2" in cols:
-        rate = lambda key: np.mean(cols[f"SecondGroove.{key}"][last]) * 3.6e6
+        rate = _g_per_h(cols, last, "SecondGroove")
         lines.append(f"groove 2: {cols['SecondGroove.m_oil_groove2'][-1] * 1e6:.4g} mg of oil "
                      f"({cols['SecondGroove.fill2'][-1]:.3g} of its free volume), out onto the "
                      f"second land {rate('mdot_to_land2'):.4g} g/h and the third "
                      f"{rate('mdot_to_land3'):.4g} g/h, of which ring pumping "
                      f"{rate('mdot_pumped2'):.4g} g/h")
     if "LinerVaporization.mdot_vap" in cols:
-        vap = lambda key: np.mean(cols[f"LinerVaporization.{key}"][last]) * 3.6e6
+        vap = _g_per_h(cols, last, "LinerVaporization")
         lines.append(f"liner vaporization {vap('mdot_vap'):.4g} g/h (below the dry region "
                      f"{vap('mdot_vap_below'):.4g}, dry region {vap('mdot_vap_dry'):.4g})")
     return lines + _crown_lines(cols, last)
@@ -63,7 +68,7 @@ def _crown_lines(cols, last) -> list[str]:
     """The crown land's oil, and the LOC by the path it takes into the chamber."""
     if "CrownLand.m_oil_crown" not in cols:
         return []
-    rate = lambda key: np.mean(cols[f"CrownLand.{key}"][last]) * 3.6e6
+    rate = _g_per_h(cols, last, "CrownLand")
     supplied, t = cols["CrownLand.m_supplied"][last], cols["time"][last]
     fed = (supplied[-1] - supplied[0]) / (t[-1] - t[0]) * 3.6e6 if t[-1] > t[0] else 0.0
     lines = [f"crown land: {cols['CrownLand.m_oil_crown'][-1] * 1e6:.4g} mg of oil, supplied "

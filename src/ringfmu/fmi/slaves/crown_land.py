@@ -167,13 +167,9 @@ class CrownLand(RingSlave):
 
     def _settle(self, t):
         """The land's periodic state under the inputs of the last cycle (4 pi / omega)."""
-        period = 4.0 * math.pi / self.omega
-        if not last_cycle.covers(self._recorded, period):
-            raise FmiError(f"settle at t = {t:g} s: the unit has stepped {self._recorded:g} s of "
-                           f"the engine cycle it settles over, 4 pi / omega = {period:g} s; valid: "
-                           f"a rising edge after at least one whole cycle")
-        drives = [self._drive(values) for _, values in self._record]
-        dts = [dt for dt, _ in self._record]
+        values, dts = last_cycle.recorded(self._record, self._recorded, 4.0 * math.pi / self.omega,
+                                          "the crown land", t)
+        drives = [self._drive(v) for v in values]
         report = crown_settle.settle(self.land, self.state, drives, dts, self.settle_tol)
         if not report.converged:
             raise FmiError(f"settle at t = {t:g} s: the crown land's oil did not repeat within "

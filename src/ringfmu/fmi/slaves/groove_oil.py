@@ -163,13 +163,9 @@ class SecondGroove(RingSlave):
 
     def _settle(self, t):
         """The groove's periodic state under the inputs of the last cycle (4 pi / omega)."""
-        period = 4.0 * math.pi / self.omega
-        if not last_cycle.covers(self._recorded, period):
-            raise FmiError(f"settle of groove 2 at t = {t:g} s: the unit has stepped "
-                           f"{self._recorded:g} s of the engine cycle it settles over, 4 pi / "
-                           f"omega = {period:g} s; valid: a rising edge after at least one whole cycle")
-        drives = [self._drive(values) for _, values in self._record]
-        report = go.settle(self.groove, self.state, drives, [dt for dt, _ in self._record],
+        values, dts = last_cycle.recorded(self._record, self._recorded, 4.0 * math.pi / self.omega,
+                                          "groove 2", t)
+        report = go.settle(self.groove, self.state, [self._drive(v) for v in values], dts,
                            self.settle_tol)
         if not report.converged:
             raise FmiError(f"settle of groove 2 at t = {t:g} s: its oil did not repeat within "

@@ -332,16 +332,11 @@ class LandOil(RingSlave):
         """The land's periodic state under the inputs of the last cycle (4 pi / omega)."""
         from ...physics import land_settle
 
-        period = 4.0 * math.pi / self.omega
-        recorded = self._recorded
-        if not last_cycle.covers(self._recorded, period):
-            raise FmiError(f"settle of land {self.role.k} at t = {t:g} s: the unit has stepped {recorded:g} s of the "
-                           f"engine cycle it settles over, 4 pi / omega = {period:g} s; valid: a "
-                           f"rising edge after at least one whole cycle")
-        drives = [self._drive(values)[0] for _, values in self._record]
+        values, dts = last_cycle.recorded(self._record, self._recorded, 4.0 * math.pi / self.omega,
+                                          f"land {self.role.k}", t)
+        drives = [self._drive(v)[0] for v in values]
         try:
-            state, report = land_settle.settle(self.land, self.film, drives,
-                                               [dt for dt, _ in self._record], self.settle_tol)
+            state, report = land_settle.settle(self.land, self.film, drives, dts, self.settle_tol)
         except ValueError as err:
             raise FmiError(f"settle of land {self.role.k} at t = {t:g} s: {err}") from err
         if not report.converged:
