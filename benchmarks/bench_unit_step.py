@@ -66,6 +66,10 @@ DRIVERS = {
                   "mdot_topland": lambda i: land_gap_flow(i), "mdot_gap1": lambda i: land_gap_flow(i),
                   "mdot_up_scrape": lambda i: 2e-6,
                   "a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2]},
+    # groove 2 fed by the second land, the ring crossing it each half cycle, gas out of it
+    "SecondGroove": {"a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2],
+                     "lift2": lambda i: groove_lift(i), "mdot_lower2": lambda i: 1e-5,
+                     "mdot_from_land2": lambda i: 2e-6},
     "Crankshaft": {"p_cyl": lambda i: TABLE.state(theta(i))[0],
                    "v_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[1],
                    "P_fric1": lambda i: 200.0},
@@ -78,6 +82,11 @@ def land_gap_flow(i):
 
     return float(orifice.mass_flow(0.65 * 0.45e-3 * 0.35e-3, TABLE.state(theta(i))[0], 500.0,
                                    5e5, 460.0))
+
+
+def groove_lift(i):
+    """The second ring on its upper flank (0.30 mm) around each TDC, else on its lower."""
+    return 0.30e-3 if math.cos(math.radians(2.0 * theta(i))) > 0.5 else 0.0
 
 
 def initialized(name, **params):
@@ -128,6 +137,8 @@ def physics_run(name):
         return crown_physics_run()
     if name == "Crankshaft":
         return crankshaft_physics_run()
+    if name == "SecondGroove":
+        return groove_physics_run()
     slave = initialized("GasNetwork")
     net, t_land = slave.net, slave._t_land()
     st = [slave.state, TABLE.state(0.0)[0]]
@@ -262,6 +273,23 @@ def crown_physics_run():
             gap = land_gap_flow(i)
             drive = cl.CrownDrive(a, gap, gap, TABLE.state(theta(i))[0], 520.0, 2e-6)
             st[0] = cl.step(slave.land, st[0], drive, H)
+    return run
+
+
+def groove_physics_run():
+    """Groove 2's step with the unit's defaults and drive, called directly."""
+    from ringfmu.physics import groove_oil as go
+
+    slave = initialized("SecondGroove")
+    st = [slave.state]
+    clock = [0]
+
+    def run(n):
+        for _ in range(n):
+            i = clock[0] = clock[0] + 1
+            a = k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2]
+            values = (a, groove_lift(i), 0.0, 1e-5, 1e5, 450.0, 2e-6, 0.0)
+            st[0] = go.step(slave.groove, st[0], slave._drive(values), H)
     return run
 
 
