@@ -70,6 +70,10 @@ DRIVERS = {
     "SecondGroove": {"a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2],
                      "lift2": lambda i: groove_lift(i), "mdot_lower2": lambda i: 1e-5,
                      "mdot_from_land2": lambda i: 2e-6},
+    # groove 3: the third land's oil in, the oil ring as the second, gas out of the drain
+    "ThirdGroove": {"a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2],
+                    "lift3": lambda i: groove_lift(i), "mdot_drain": lambda i: 1e-5,
+                    "mdot_from_land3": lambda i: 2e-6},
     "Crankshaft": {"p_cyl": lambda i: TABLE.state(theta(i))[0],
                    "v_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[1],
                    "P_fric1": lambda i: 200.0},
@@ -137,8 +141,8 @@ def physics_run(name):
         return crown_physics_run()
     if name == "Crankshaft":
         return crankshaft_physics_run()
-    if name == "SecondGroove":
-        return groove_physics_run()
+    if name in ("SecondGroove", "ThirdGroove"):
+        return groove_physics_run(name)
     slave = initialized("GasNetwork")
     net, t_land = slave.net, slave._t_land()
     st = [slave.state, TABLE.state(0.0)[0]]
@@ -276,19 +280,20 @@ def crown_physics_run():
     return run
 
 
-def groove_physics_run():
-    """Groove 2's step with the unit's defaults and drive, called directly."""
+def groove_physics_run(name):
+    """A groove's step with the unit's defaults and drive (DRIVERS), called directly."""
     from ringfmu.physics import groove_oil as go
 
-    slave = initialized("SecondGroove")
+    slave = initialized(name)
     st = [slave.state]
     clock = [0]
+    drivers = DRIVERS[name]
 
     def run(n):
         for _ in range(n):
             i = clock[0] = clock[0] + 1
-            a = k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2]
-            values = (a, groove_lift(i), 0.0, 1e-5, 1e5, 450.0, 2e-6, 0.0)
+            values = tuple(drivers[v](i) if v in drivers else getattr(slave, v)
+                           for v in slave._drive_inputs)
             st[0] = go.step(slave.groove, st[0], slave._drive(values), H)
     return run
 

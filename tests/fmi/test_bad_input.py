@@ -427,36 +427,41 @@ def test_a_flooded_crown_land_warns_once_and_keeps_its_balance(crown):
     assert sum("fills the clearance c_land1" in m for s, m in crown.messages if s == 1) == 1
 
 
-@pytest.fixture
-def groove(unit):
-    return unit("SecondGroove")
+GROOVES = [("SecondGroove", 2, "0.0023", "0.004"), ("ThirdGroove", 3, "0.0033", "0.003")]
 
 
-def test_a_ring_taller_than_its_groove_fails_initialization(groove):
-    _initialization_fails(groove, "height2 = 0.0025 m must be below groove_width2 = 0.0023 m",
-                          height2=2.5e-3)
+@pytest.mark.parametrize("name, k, width, depth", GROOVES)
+def test_a_ring_taller_than_its_groove_fails_initialization(unit, name, k, width, depth):
+    _initialization_fails(unit(name), f"height{k} = 0.005 m must be below groove_width{k} = "
+                          f"{width} m", **{f"height{k}": 5e-3})
 
 
-def test_a_ring_deeper_than_its_groove_fails_initialization(groove):
-    _initialization_fails(groove, "width2 - c_land2 = 0.0047 m (the ring inside the groove) must "
-                          "lie in (0, groove_depth2 = 0.004 m)", width2=5e-3)
+@pytest.mark.parametrize("name, k, width, depth", GROOVES)
+def test_a_ring_deeper_than_its_groove_fails_initialization(unit, name, k, width, depth):
+    _initialization_fails(unit(name), f"(the ring inside the groove) must lie in (0, "
+                          f"groove_depth{k} = {depth} m)", **{f"width{k}": 5e-3})
 
 
-def test_groove_lift_beyond_the_clearance_is_refused_and_its_oil_kept(groove):
-    groove.initialize(mdot_from_land2=1e-5)
+@pytest.mark.parametrize("name, k, width, depth", GROOVES)
+def test_groove_lift_beyond_the_clearance_is_refused_and_its_oil_kept(unit, name, k, width, depth):
+    groove = unit(name)
+    groove.initialize(**{f"mdot_from_land{k}": 1e-5})
     groove.fmu.doStep(0.0, 1e-4)
-    before = groove.get("m_oil_groove2")
-    groove.set(lift2=0.5e-3)
+    before = groove.get(f"m_oil_groove{k}")
+    groove.set(**{f"lift{k}": 0.5e-3})
     assert _error_status(lambda: groove.fmu.doStep(1e-4, 1e-4)) == 3
-    assert any("lift2 = 0.0005 m exceeds the axial clearance groove_width2 - height2 = 0.0003 m"
-               in m for m in groove.errors())
-    assert groove.get("m_oil_groove2") == before > 0.0
-    groove.set(lift2=0.0)
+    assert any(f"lift{k} = 0.0005 m exceeds the axial clearance groove_width{k} - height{k} = "
+               "0.0003 m" in m for m in groove.errors())
+    assert groove.get(f"m_oil_groove{k}") == before > 0.0
+    groove.set(**{f"lift{k}": 0.0})
     groove.fmu.doStep(1e-4, 1e-4)
-    assert groove.get("m_oil_groove2") > before
+    assert groove.get(f"m_oil_groove{k}") > before
 
 
-def test_negative_oil_into_the_groove_is_refused_naming_the_range(groove):
+@pytest.mark.parametrize("name, k, width, depth", GROOVES)
+def test_negative_oil_into_the_groove_is_refused_naming_the_range(unit, name, k, width, depth):
+    groove = unit(name)
     groove.initialize()
-    assert _error_status(lambda: groove.set(mdot_from_land3=-1e-6)) == 3
-    assert any("mdot_from_land3 = -1e-06 kg/s is outside the valid range" in m for m in groove.errors())
+    assert _error_status(lambda: groove.set(**{f"mdot_from_land{k}": -1e-6})) == 3
+    assert any(f"mdot_from_land{k} = -1e-06 kg/s is outside the valid range" in m
+               for m in groove.errors())

@@ -1,11 +1,13 @@
 """What the oil units between the rings hand each other (the second and third lands,
-groove 2): each one's supply is what its sources sent, but for what is on its way."""
+grooves 2 and 3): each one's supply is what its sources sent, but for what is on its way."""
 import numpy as np
 
 #: each unit's inputs of oil coming in (mdot_supply_streak is a part of mdot_supply)
 OIL_INPUTS = {"OilTransport": ("mdot_supply", "mdot_from_gap2", "mdot_from_groove2"),
-              "ThirdLand": ("mdot_supply", "mdot_from_gap2", "mdot_from_groove2"),
-              "SecondGroove": ("mdot_from_land2", "mdot_from_land3")}
+              "ThirdLand": ("mdot_supply", "mdot_from_gap2", "mdot_from_groove2",
+                            "mdot_from_groove3"),
+              "SecondGroove": ("mdot_from_land2", "mdot_from_land3"),
+              "ThirdGroove": ("mdot_from_land3",)}
 
 
 def check(sc, res) -> dict:

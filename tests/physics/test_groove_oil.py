@@ -128,3 +128,12 @@ def test_the_periodic_state_repeats_and_passes_on_its_supply():
     out = st.moved[[go.PUMPED_UP, go.BLOWN_UP, go.PUMPED_DOWN, go.BLOWN_DOWN]].sum()
     assert out == pytest.approx(supplied, rel=1e-7)
     assert st.moved[go.BLOWN_DOWN] > 0.0  # the way down: into the back, across, out below
+
+
+def test_drain_holes_take_the_backs_oil_and_leave_the_clearances():
+    st = _state(up_gap=1e-8, up_back=2e-8, down_back=3e-8)
+    st = go.step(G, st, go.GrooveDrive(0.0, 0.0, (0.0, 0.0), (0.0, 0.0), MU_RATIO, NU, 5e-3), 1e-3)
+    assert st.oil[go.UP_GAP] == 1e-8 and st.oil[go.UP_BACK] < 2e-8 and st.oil[go.DOWN_BACK] < 3e-8
+    assert st.moved[go.DRAINED] == pytest.approx(5e-8 - st.oil[[go.UP_BACK, go.DOWN_BACK]].sum(),
+                                                 rel=1e-12)
+    assert abs(go.balance(st) - 6e-8) < 1e-20  # what was there at the start was not supplied

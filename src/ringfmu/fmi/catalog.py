@@ -4,7 +4,7 @@ from .slaves.crankshaft import Crankshaft
 from .slaves.crown_land import CrownLand
 from .slaves.engine_cycle import EngineCycle
 from .slaves.gas_network import GasNetwork
-from .slaves.groove_oil import SecondGroove
+from .slaves.groove_oil import SecondGroove, ThirdGroove
 from .slaves.liner_vaporization import LinerVaporization
 from .slaves.oil_transport import OilTransport, ThirdLand
 from .slaves.ring_dynamics import RingDynamics
@@ -12,4 +12,4 @@ from .slaves.ring_liner_lubrication import RingLinerLubrication
 
 UNITS = {cls.__name__: cls for cls in (CrankKinematics, EngineCycle, GasNetwork, RingDynamics,
                                        RingLinerLubrication, OilTransport, ThirdLand, SecondGroove,
-                                       CrownLand, LinerVaporization, Crankshaft)}
+                                       ThirdGroove, CrownLand, LinerVaporization, Crankshaft)}

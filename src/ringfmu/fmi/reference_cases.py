@@ -111,40 +111,51 @@ def _third_land_flows():
         "mdot_supply_streak", "mdot_from_gap2")])
 
 
-def _groove_flows():
-    """One cycle at 1 deg of groove 2's boundary: the lands of ``_third_land_flows``, the
-    second ring (2.0 x 3.4 mm steel, 0.30 mm clearance) on its upper flank while its
+def _groove_flows(k: int):
+    """One cycle at 1 deg of groove k's boundary (2 or 3): the lands of
+    ``_third_land_flows`` around it (the crankcase at 1 bar below groove 3), its ring
+    (steel, GasNetwork's default size, 0.30 mm clearance) on its upper flank while its
     inertia beats the gas force on it (a tanh ramp over 5 % of the larger), the groove's
-    pressure where the orifice equation passes as much gas over the ring as under it
-    (quasi-steady), 1 g/h of oil from the second land, 0.2 g/h from the third."""
+    pressure where the orifice equation passes as much gas in as out (quasi-steady; groove
+    3 also through 25 mm2 of drain holes), 1 g/h of oil from the land above, 0.2 g/h from
+    the one below (groove 2)."""
     from scipy.optimize import brentq
 
-    from ringfmu.physics import kinematics as k
+    from ringfmu.physics import kinematics as k_
     from ringfmu.physics import orifice
 
     cyl = _cylinder_pressure()[:721]
     theta = np.arange(0.0, 721.0)
     lagged = lambda lag: np.interp((theta - lag) % 720.0, theta, cyl["p_cyl"])  # noqa: E731
     p2, p3 = 0.55e5 + 0.055 * lagged(88.0), 1.1e5 + 0.01 * lagged(120.0)
-    geom = k.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
-    a_p = k.piston_motion(geom, np.radians(theta), 2000 * np.pi / 30)[2]
-    inertia, gas = 7800.0 * 2.0e-3 * 3.4e-3 * a_p, (p2 - p3) * 3.4e-3  # [N/m], + upward
-    net = inertia - gas
+    above, below = (p2, p3) if k == 2 else (p3, np.full(721, 1.0e5))
+    T_above, T, T_below = (460.0, 445.0, 430.0) if k == 2 else (430.0, 430.0, 400.0)
+    height, width = (2.0e-3, 3.4e-3) if k == 2 else (3.0e-3, 2.4e-3)
+    geom = k_.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
+    a_p = k_.piston_motion(geom, np.radians(theta), 2000 * np.pi / 30)[2]
+    net = 7800.0 * height * width * a_p - (above - below) * width  # [N/m], + upward
     c = 0.30e-3
     lift = c * 0.5 * (1.0 + np.tanh(net / (0.05 * np.abs(net).max())))
     circ = np.pi * 0.0954
     a_up, a_low = 0.7 * circ * (c - lift), 0.7 * circ * lift
-    through = lambda pg, i: (orifice.mass_flow(a_up[i], p2[i], 460.0, pg, 445.0)  # noqa: E731
-                             - orifice.mass_flow(a_low[i], pg, 445.0, p3[i], 430.0))
-    p_groove = np.array([brentq(through, min(p2[i], p3[i]), max(p2[i], p3[i]) * (1 + 1e-12),
-                                args=(i,)) if p2[i] != p3[i] else p2[i] for i in range(721)])
-    upper = orifice.mass_flow(a_up, p2, 460.0, p_groove, 445.0)
-    lower = orifice.mass_flow(a_low, p_groove, 445.0, p3, 430.0)
-    cols = (cyl["time"], a_p, lift, upper, lower, p_groove, np.full(721, 445.0),
-            np.full(721, 1e-3 / 3600), np.full(721, 0.2e-3 / 3600))
-    return np.array(list(zip(*cols)), dtype=[(n, float) for n in (
-        "time", "a_p", "lift2", "mdot_upper2", "mdot_lower2", "p_behind2", "T_gas",
-        "mdot_from_land2", "mdot_from_land3")])
+    a_drain = np.full(721, 0.65 * 25e-6 if k == 3 else 0.0)
+    flows = lambda pg, i: (orifice.mass_flow(a_up[i], above[i], T_above, pg, T),  # noqa: E731
+                           orifice.mass_flow(a_low[i], pg, T, below[i], T_below),
+                           orifice.mass_flow(a_drain[i], pg, T, below[i], T_below))
+    through = lambda pg, i: flows(pg, i)[0] - flows(pg, i)[1] - flows(pg, i)[2]  # noqa: E731
+    lo, hi = np.minimum(above, below), np.maximum(above, below) * (1 + 1e-12)
+    p_groove = np.array([brentq(through, lo[i], hi[i], args=(i,)) if above[i] != below[i]
+                         else above[i] for i in range(721)])
+    upper, lower, drain = (np.array(f) for f in zip(*(flows(p_groove[i], i) for i in range(721))))
+    cols = [cyl["time"], a_p, lift, upper, lower, p_groove, np.full(721, T),
+            np.full(721, 1e-3 / 3600)]
+    names = ["time", "a_p", f"lift{k}", f"mdot_upper{k}", f"mdot_lower{k}", f"p_behind{k}",
+             "T_gas", f"mdot_from_land{k}"]
+    if k == 2:
+        cols.append(np.full(721, 0.2e-3 / 3600)), names.append("mdot_from_land3")
+    else:
+        cols.append(drain), names.append("mdot_drain")
+    return np.array(list(zip(*cols)), dtype=[(n, float) for n in names])
 
 
 def _crown_flows():
@@ -218,7 +229,8 @@ def cases() -> dict:
         "CrownLand": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_crown_flows()),
         "OilTransport": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_land_flows(),
                              start_values={"phi_gap1": 0.0, "phi_gap2": 120.0, "phi_supply": 5.0}),
-        "SecondGroove": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_groove_flows()),
+        "SecondGroove": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_groove_flows(2)),
+        "ThirdGroove": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_groove_flows(3)),
         "ThirdLand": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_third_land_flows(),
                           start_values={"phi_gap2": 120.0, "phi_gap3": 240.0, "phi_supply": 125.0}),
     }

@@ -26,6 +26,8 @@ What moves it, per step, in this order:
   the land (H = s) and the back's into the clearance (H = W); gas coming in takes the
   clearance's oil into the back; backward Euler in the step (monotone, the layers stay
   >= 0), mass exact;
+* drain holes in the root (the oil control ring's groove): the gas out through them drags
+  the backs' layers along the root (Eq. 15, H = W) and out;
 * a groove whose oil fills its free volume (the groove's section less the ring's) pushes
   the excess out through both clearances, half each way.
 
@@ -48,8 +50,10 @@ UP, DOWN = 0, 1
 #: the layers: each flank's clearance (under or over the ring) and back
 UP_GAP, UP_BACK, DOWN_GAP, DOWN_BACK = range(4)
 #: the accumulated volumes per circumference [m^2]: supplied, pumped out over the upper
-#: flank, blown out over it, pumped out over the lower flank, blown out over it
-SUPPLIED, PUMPED_UP, BLOWN_UP, PUMPED_DOWN, BLOWN_DOWN = range(5)
+#: flank, blown out over it, pumped out over the lower flank, blown out over it, drained
+#: through the root (the oil control ring groove's drain holes)
+SUPPLIED, PUMPED_UP, BLOWN_UP, PUMPED_DOWN, BLOWN_DOWN, DRAINED = range(6)
+OUT = (PUMPED_UP, BLOWN_UP, PUMPED_DOWN, BLOWN_DOWN, DRAINED)
 
 
 @dataclass(frozen=True)
@@ -88,7 +92,8 @@ class GrooveDrive:
     ring's lift at the step [m], oil coming into the upper and lower layers [m^2/s per
     circumference], gas volume flow per circumference leaving over the upper flank onto
     the land above and over the lower flank onto the land below [m^2/s] (negative: into
-    the groove), gas over oil viscosity [-], oil kinematic viscosity [m^2/s]."""
+    the groove), gas over oil viscosity [-], oil kinematic viscosity [m^2/s], gas volume
+    flow per circumference out through drain holes in the root [m^2/s]."""
 
     a_p: float
     lift: float
@@ -96,13 +101,14 @@ class GrooveDrive:
     q_gas_out: tuple
     mu_ratio: float
     nu_oil: float
+    q_drain: float = 0.0
 
 
 @dataclass
 class GrooveState:
     oil: np.ndarray  # (4,) UP_GAP, UP_BACK, DOWN_GAP, DOWN_BACK [m^2 per circumference]
     lift: float  # the ring's lift the last step ended at [m]
-    moved: np.ndarray = field(default_factory=lambda: np.zeros(5))  # see SUPPLIED ...
+    moved: np.ndarray = field(default_factory=lambda: np.zeros(6))  # see SUPPLIED ...
     settled: float = 0.0  # oil the settles put in [m^2 per circumference]
 
     def copy(self) -> "GrooveState":
@@ -185,6 +191,11 @@ def step(g: Groove, st: GrooveState, d: GrooveDrive, dt: float) -> GrooveState:
         p, b = _flank(g, oil, gap, back, s0, s1, d.q_gas_out[side], d.mu_ratio, dt)
         moved[pumped] += p
         moved[blown] += b
+    if d.q_drain > 0.0:  # gas out through the root's holes drags the backs' oil along it
+        for back in (UP_BACK, DOWN_BACK):
+            drained = dragged(oil[back], g.back, g.width, d.q_drain, d.mu_ratio, dt)
+            oil[back] -= drained
+            moved[DRAINED] += drained
     extra = float(oil.sum()) - g.free
     if extra > 0.0:  # a full groove: out through both clearances, half each way
         oil -= extra * oil / oil.sum()
@@ -195,9 +206,7 @@ def step(g: Groove, st: GrooveState, d: GrooveDrive, dt: float) -> GrooveState:
 
 def balance(st: GrooveState) -> float:
     """Held + out - supplied - settled [m^2 per circumference] (zero to round-off)."""
-    m = st.moved
-    return float(st.oil.sum() + m[PUMPED_UP] + m[BLOWN_UP] + m[PUMPED_DOWN] + m[BLOWN_DOWN]
-                 - m[SUPPLIED] - st.settled)
+    return float(st.oil.sum() + st.moved[list(OUT)].sum() - st.moved[SUPPLIED] - st.settled)
 
 
 @dataclass

@@ -106,14 +106,16 @@ def third_land(d: Description) -> dict:
     return _land_oil(d, 3, "3")
 
 
-def second_groove(d: Description) -> dict:
-    ring, groove = d["ring2"], d["groove2"]
-    return {"bore": d["engine"]["bore"], "groove_width2": groove["width"],
-            "groove_depth2": groove["depth"], "height2": ring["height"], "width2": ring["width"],
-            "c_land2": d["land2"]["clearance"], **_oil(d),
-            # the groove's oil between the lands that bound it
-            "T_groove2": 0.5 * (d["land2"]["temperature"] + d["land3"]["temperature"]),
-            "omega": d["engine"]["speed"]}
+def _groove_oil(d: Description, k: int) -> dict:
+    """The oil unit of groove k: its ring and groove, the land above's clearance, the oil
+    at the lands' temperature around it (groove 3: the third land's, the skirt below has
+    none stated)."""
+    ring, groove = d[f"ring{k}"], d[f"groove{k}"]
+    lands = [d[f"land{i}"]["temperature"] for i in (k, k + 1) if i <= 3]
+    return {"bore": d["engine"]["bore"], f"groove_width{k}": groove["width"],
+            f"groove_depth{k}": groove["depth"], f"height{k}": ring["height"],
+            f"width{k}": ring["width"], f"c_land{k}": d[f"land{k}"]["clearance"], **_oil(d),
+            f"T_groove{k}": sum(lands) / len(lands), "omega": d["engine"]["speed"]}
 
 
 def _species(d: Description) -> dict:
@@ -149,7 +151,8 @@ DERIVED = {
     "RingLinerLubrication": ring_liner_lubrication,
     "OilTransport": oil_transport,
     "ThirdLand": third_land,
-    "SecondGroove": second_groove,
+    "SecondGroove": lambda d: _groove_oil(d, 2),
+    "ThirdGroove": lambda d: _groove_oil(d, 3),
     "CrownLand": crown_land,
     "LinerVaporization": liner_vaporization,
     "Crankshaft": lambda d: {"bore": d["engine"]["bore"]},

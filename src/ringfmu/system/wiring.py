@@ -6,7 +6,8 @@ scenario and the .ssp, and knows nothing of the ring pack itself)."""
 DEFAULT_SYSTEM = ("CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics",
                   "RingLinerLubrication", "OilTransport", "CrownLand", "LinerVaporization")
 #: units that may step slower than the crank-angle step and take replayed inputs
-SLOW_UNITS = ("OilTransport", "ThirdLand", "SecondGroove", "CrownLand", "LinerVaporization")
+SLOW_UNITS = ("OilTransport", "ThirdLand", "SecondGroove", "ThirdGroove", "CrownLand",
+              "LinerVaporization")
 #: the coupling of the present units: (source unit, output, target unit, input)
 CONNECTIONS = (
     ("CrankKinematics", "theta", "EngineCycle", "theta"),
@@ -57,6 +58,15 @@ CONNECTIONS = (
     ("ThirdLand", "mdot_up_groove2", "SecondGroove", "mdot_from_land3"),
     ("SecondGroove", "mdot_to_land2", "OilTransport", "mdot_from_groove2"),
     ("SecondGroove", "mdot_to_land3", "ThirdLand", "mdot_from_groove2"),
+    # groove 3's oil (ThirdGroove): the third land's release in, pumped and dragged back up
+    # onto it, the rest to the crankcase under the oil ring and through the drain holes
+    ("CrankKinematics", "a_p", "ThirdGroove", "a_p"),
+    ("RingDynamics", "lift3", "ThirdGroove", "lift3"),
+    *((("GasNetwork", q, "ThirdGroove", q) for q in ("mdot_upper3", "mdot_lower3", "mdot_drain",
+                                                      "p_behind3"))),
+    ("GasNetwork", "T_gas_land3", "ThirdGroove", "T_gas"),
+    ("ThirdLand", "mdot_release_groove3", "ThirdGroove", "mdot_from_land3"),
+    ("ThirdGroove", "mdot_to_land3", "ThirdLand", "mdot_from_groove3"),
     # the crown land: what the top ring scrapes up and the reverse gas carries up its gap,
     # moved by the crevice's gas and the piston's inertia
     ("CrankKinematics", "a_p", "CrownLand", "a_p"),
@@ -114,6 +124,9 @@ CYCLE_COLUMNS = {
     "oil_groove2 [mg]": ("SecondGroove.m_oil_groove2@end", 1e6),
     "groove2_to_land2 [g/h]": ("SecondGroove.mdot_to_land2", 3.6e6),
     "groove2_to_land3 [g/h]": ("SecondGroove.mdot_to_land3", 3.6e6),
+    "oil_groove3 [mg]": ("ThirdGroove.m_oil_groove3@end", 1e6),
+    "groove3_to_land3 [g/h]": ("ThirdGroove.mdot_to_land3", 3.6e6),
+    "groove3_to_crankcase [g/h]": ("ThirdGroove.mdot_to_crankcase", 3.6e6),
     "imep [bar]": ("EngineCycle.imep@end", 1e-5),
 }
 #: conserved quantities at the end of each cycle, reported as their drift from the first
@@ -123,7 +136,8 @@ BALANCES = {"oil_balance_land2_drift [kg]": "OilTransport.m_balance@end",
              "oil_balance_vapor_drift [kg]": "LinerVaporization.m_balance@end",
              "oil_balance_crown_drift [kg]": "CrownLand.m_balance@end",
              "oil_balance_land3_drift [kg]": "ThirdLand.m_balance@end",
-             "oil_balance_groove2_drift [kg]": "SecondGroove.m_balance@end"}
+             "oil_balance_groove2_drift [kg]": "SecondGroove.m_balance@end",
+             "oil_balance_groove3_drift [kg]": "ThirdGroove.m_balance@end"}
 #: gas in the network minus what came from the cylinder and left as blow-by: constant
 GAS_BALANCE = ("GasNetwork.m_network@end", "GasNetwork.m_from_cylinder@end", "GasNetwork.m_blowby@end")
 

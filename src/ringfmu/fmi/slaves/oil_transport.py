@@ -113,7 +113,9 @@ THIRD = LandRole(3, "land2", "mdot_up_gap2", "m_up", "Oil carried up through the
                  (("mdot_from_gap2", 0, "Oil coming down through the second ring gap from the "
                    "second land (OilTransport's mdot_release_gap2)"),
                   ("mdot_from_groove2", 3, "Oil out of groove 2 over the second ring's lower "
-                   "flank, evenly along the land's top row (SecondGroove's mdot_to_land3)")),
+                   "flank, evenly along the land's top row (SecondGroove's mdot_to_land3)"),
+                  ("mdot_from_groove3", 2, "Oil out of groove 3 over the oil ring's upper flank, "
+                   "evenly along the land's bottom row (ThirdGroove's mdot_to_land3)")),
                  False, (5.0e-3, 0.25e-3, 0.3e-3, 430.0), (0.7e-3, 0.5e-3), 0.30e-3,
                  upper_flank=True)
 
