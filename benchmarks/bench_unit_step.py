@@ -70,6 +70,10 @@ DRIVERS = {
     "SecondGroove": {"a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2],
                      "lift2": lambda i: groove_lift(i), "mdot_lower2": lambda i: 1e-5,
                      "mdot_from_land2": lambda i: 2e-6},
+    # groove 1: the crown land's blow-down in, the top ring as the second, gas out under it
+    "FirstGroove": {"a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2],
+                    "lift1": lambda i: 0.20e-3 / 0.30e-3 * groove_lift(i),
+                    "mdot_lower1": lambda i: 1e-5, "mdot_from_land1": lambda i: 2e-6},
     # groove 3: the third land's oil in, the oil ring as the second, gas out of the drain
     "ThirdGroove": {"a_p": lambda i: k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)[2],
                     "lift3": lambda i: groove_lift(i), "mdot_drain": lambda i: 1e-5,
@@ -89,8 +93,9 @@ def land_gap_flow(i):
 
 
 def groove_lift(i):
-    """The second ring on its upper flank (0.30 mm) around each TDC, else on its lower."""
-    return 0.30e-3 if math.cos(math.radians(2.0 * theta(i))) > 0.5 else 0.0
+    """The ring on its upper flank (0.30 mm) around each TDC, else on its lower, crossing
+    its groove in some 10 deg."""
+    return 0.15e-3 * (1.0 + math.tanh((math.cos(math.radians(2.0 * theta(i))) - 0.5) / 0.1))
 
 
 def initialized(name, **params):
@@ -141,7 +146,7 @@ def physics_run(name):
         return crown_physics_run()
     if name == "Crankshaft":
         return crankshaft_physics_run()
-    if name in ("SecondGroove", "ThirdGroove"):
+    if name in ("FirstGroove", "SecondGroove", "ThirdGroove"):
         return groove_physics_run(name)
     slave = initialized("GasNetwork")
     net, t_land = slave.net, slave._t_land()

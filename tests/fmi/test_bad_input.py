@@ -427,7 +427,8 @@ def test_a_flooded_crown_land_warns_once_and_keeps_its_balance(crown):
     assert sum("fills the clearance c_land1" in m for s, m in crown.messages if s == 1) == 1
 
 
-GROOVES = [("SecondGroove", 2, "0.0023", "0.004"), ("ThirdGroove", 3, "0.0033", "0.003")]
+GROOVES = [("FirstGroove", 1, "0.0027", "0.004"), ("SecondGroove", 2, "0.0023", "0.004"),
+           ("ThirdGroove", 3, "0.0033", "0.003")]
 
 
 @pytest.mark.parametrize("name, k, width, depth", GROOVES)
@@ -450,8 +451,9 @@ def test_groove_lift_beyond_the_clearance_is_refused_and_its_oil_kept(unit, name
     before = groove.get(f"m_oil_groove{k}")
     groove.set(**{f"lift{k}": 0.5e-3})
     assert _error_status(lambda: groove.fmu.doStep(1e-4, 1e-4)) == 3
+    c = "0.0002" if k == 1 else "0.0003"
     assert any(f"lift{k} = 0.0005 m exceeds the axial clearance groove_width{k} - height{k} = "
-               "0.0003 m" in m for m in groove.errors())
+               f"{c} m" in m for m in groove.errors())
     assert groove.get(f"m_oil_groove{k}") == before > 0.0
     groove.set(**{f"lift{k}": 0.0})
     groove.fmu.doStep(1e-4, 1e-4)

@@ -41,13 +41,15 @@ def _run(host_exe, fmu, workdir, steps, h, var, cycles=1):
                                        ("GasNetwork", "p_land2"), ("RingDynamics", "F_radial1"),
                                        ("RingLinerLubrication", "m_balance"),
                                        ("OilTransport", "m_oil_land2"), ("ThirdLand", "m_oil_land3"),
-                                       ("SecondGroove", "m_oil_groove2"), ("ThirdGroove", "m_oil_groove3"),
+                                       ("FirstGroove", "m_oil_groove1"), ("SecondGroove", "m_oil_groove2"),
+                                       ("ThirdGroove", "m_oil_groove3"),
                                        ("CrownLand", "m_oil_crown"),
                                        ("LinerVaporization", "m_vap"), ("Crankshaft", "omega")])
 def test_plain_c_host_loads_steps_and_frees_every_unit(host_exe, fmu_dir, tmp_path, name, var):
     assert set(UNITS) == {"CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics",
-                          "RingLinerLubrication", "OilTransport", "ThirdLand", "SecondGroove",
-                          "ThirdGroove", "CrownLand", "LinerVaporization", "Crankshaft"}
+                          "RingLinerLubrication", "OilTransport", "ThirdLand", "FirstGroove",
+                          "SecondGroove", "ThirdGroove", "CrownLand", "LinerVaporization",
+                          "Crankshaft"}
     proc = _run(host_exe, fmu_dir / f"{name}.fmu", tmp_path, 120, 1.0 / 12000.0, var, cycles=3)
     assert proc.returncode == 0, proc.stderr
     value = float(proc.stdout.split()[0])
@@ -60,8 +62,8 @@ def test_plain_c_host_loads_steps_and_frees_every_unit(host_exe, fmu_dir, tmp_pa
     elif name == "RingLinerLubrication":  # the piston does not move: the initial liner oil
         assert value == pytest.approx(866.0 * 1e-6 * 0.0954 * math.pi * (
             0.0181 + 1.05 * 0.1049 + 2e-3 - 1e-4), rel=0.01)
-    elif name in ("OilTransport", "ThirdLand", "SecondGroove", "ThirdGroove", "CrownLand",
-                  "LinerVaporization"):  # no oil yet / at TDC
+    elif name in ("OilTransport", "ThirdLand", "FirstGroove", "SecondGroove", "ThirdGroove",
+                  "CrownLand", "LinerVaporization"):  # no oil yet / at TDC
         assert value == 0.0
     elif name == "Crankshaft":  # no gas, no friction: the dynamometer brakes toward its
         # equilibrium omega_ref - T0 / K (first-order lag J / K; implicit Euler, 1st order)
@@ -164,7 +166,8 @@ def runtime_venv(tmp_path_factory):
                                        ("GasNetwork", "p_land2"), ("RingDynamics", "F_radial1"),
                                        ("RingLinerLubrication", "m_balance"),
                                        ("OilTransport", "m_oil_land2"), ("ThirdLand", "m_oil_land3"),
-                                       ("SecondGroove", "m_oil_groove2"), ("ThirdGroove", "m_oil_groove3"),
+                                       ("FirstGroove", "m_oil_groove1"), ("SecondGroove", "m_oil_groove2"),
+                                       ("ThirdGroove", "m_oil_groove3"),
                                        ("CrownLand", "m_oil_crown"),
                                        ("LinerVaporization", "m_vap"), ("Crankshaft", "omega")])
 def test_every_unit_runs_on_a_python_with_only_the_runtime_packages(

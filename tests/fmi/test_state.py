@@ -33,6 +33,11 @@ def _drive(host, name, k):
         host.set(mdot_from_land2=2e-6, mdot_from_land3=5e-7, a_p=8000.0 * math.cos(k / 10.0),
                  lift2=0.15e-3 * (1.0 - math.cos(k / 5.0)), mdot_upper2=-2e-5 if k < 40 else 1e-5,
                  mdot_lower2=1e-5 if k < 40 else -2e-5)
+    elif name == "FirstGroove":  # the crown land's oil blown in, the top ring lifts and
+        # lands, gas in over it, then out under it onto the second land
+        host.set(mdot_from_land1=2e-6, a_p=8000.0 * math.cos(k / 10.0),
+                 lift1=0.1e-3 * (1.0 - math.cos(k / 5.0)), mdot_upper1=1e-5 if k < 40 else -1e-5,
+                 mdot_lower1=5e-6)
     elif name == "ThirdGroove":  # oil from the third land, the ring lifts and lands, gas
         # in over it, out under it and through the drain holes
         host.set(mdot_from_land3=2e-6, a_p=8000.0 * math.cos(k / 10.0),

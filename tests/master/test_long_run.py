@@ -169,8 +169,8 @@ def test_every_oil_account_closes_to_1e9_over_1000_cycles(fmu_dir, name):
     first, last = res["cycles"][0], res["cycles"][-1]
     accounts = [("RingLinerLubrication", "m_supplied"), ("OilTransport", "m_supplied"),
                 ("CrownLand", "m_supplied"), ("LinerVaporization", "m_vap")]
-    accounts += [(u, "m_supplied") for u in ("ThirdLand", "SecondGroove", "ThirdGroove")
-                 if u in sc.units]
+    accounts += [(u, "m_supplied") for u in ("ThirdLand", "FirstGroove", "SecondGroove",
+                                             "ThirdGroove") if u in sc.units]
     for unit, through in accounts:
         drift = last[f"{unit}.m_balance@end"] - first[f"{unit}.m_balance@end"]
         assert abs(drift) < 1e-9 * max(abs(last[f"{unit}.{through}@end"]), 1e-12), unit

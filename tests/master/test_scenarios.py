@@ -59,9 +59,10 @@ def test_scenario_runs_a_whole_cycle_with_every_unit(fmu_dir, path):
         assert abs(last["OilTransport.m_balance@end"]) < 1e-12
     if "CrownLand.m_balance@end" in last:
         assert abs(last["CrownLand.m_balance@end"]) < 1e-12
-        sent = last["RingLinerLubrication.m_loc_scraped@end"] + last["OilTransport.m_loc@end"]
-        assert last["CrownLand.m_supplied@end"] == pytest.approx(sent, rel=1e-9, abs=1e-18)
-    for unit in ("ThirdLand", "SecondGroove", "ThirdGroove"):  # the lands and grooves pass oil on
+        if "FirstGroove" not in sc.units:  # else groove 1 gives some back (handover below)
+            sent = last["RingLinerLubrication.m_loc_scraped@end"] + last["OilTransport.m_loc@end"]
+            assert last["CrownLand.m_supplied@end"] == pytest.approx(sent, rel=1e-9, abs=1e-18)
+    for unit in ("ThirdLand", "FirstGroove", "SecondGroove", "ThirdGroove"):  # oil passed on
         if f"{unit}.m_balance@end" in last:
             assert abs(last[f"{unit}.m_balance@end"]) < 1e-12, unit
     handed = handover.check(sc, res)

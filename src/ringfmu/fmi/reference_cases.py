@@ -112,9 +112,9 @@ def _third_land_flows():
 
 
 def _groove_flows(k: int):
-    """One cycle at 1 deg of groove k's boundary (2 or 3): the lands of
+    """One cycle at 1 deg of groove k's boundary: the cylinder and the lands of
     ``_third_land_flows`` around it (the crankcase at 1 bar below groove 3), its ring
-    (steel, GasNetwork's default size, 0.30 mm clearance) on its upper flank while its
+    (steel, GasNetwork's default size, 0.20 / 0.30 / 0.30 mm clearance) on its upper flank while its
     inertia beats the gas force on it (a tanh ramp over 5 % of the larger), the groove's
     pressure where the orifice equation passes as much gas in as out (quasi-steady; groove
     3 also through 25 mm2 of drain holes), 1 g/h of oil from the land above, 0.2 g/h from
@@ -128,13 +128,14 @@ def _groove_flows(k: int):
     theta = np.arange(0.0, 721.0)
     lagged = lambda lag: np.interp((theta - lag) % 720.0, theta, cyl["p_cyl"])  # noqa: E731
     p2, p3 = 0.55e5 + 0.055 * lagged(88.0), 1.1e5 + 0.01 * lagged(120.0)
-    above, below = (p2, p3) if k == 2 else (p3, np.full(721, 1.0e5))
-    T_above, T, T_below = (460.0, 445.0, 430.0) if k == 2 else (430.0, 430.0, 400.0)
-    height, width = (2.0e-3, 3.4e-3) if k == 2 else (3.0e-3, 2.4e-3)
+    above, below = {1: (cyl["p_cyl"], p2), 2: (p2, p3), 3: (p3, np.full(721, 1.0e5))}[k]
+    T_above, T, T_below = {1: (520.0, 490.0, 460.0), 2: (460.0, 445.0, 430.0),
+                           3: (430.0, 430.0, 400.0)}[k]
+    height, width = {1: (2.5e-3, 3.4e-3), 2: (2.0e-3, 3.4e-3), 3: (3.0e-3, 2.4e-3)}[k]
     geom = k_.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
     a_p = k_.piston_motion(geom, np.radians(theta), 2000 * np.pi / 30)[2]
     net = 7800.0 * height * width * a_p - (above - below) * width  # [N/m], + upward
-    c = 0.30e-3
+    c = 0.20e-3 if k == 1 else 0.30e-3
     lift = c * 0.5 * (1.0 + np.tanh(net / (0.05 * np.abs(net).max())))
     circ = np.pi * 0.0954
     a_up, a_low = 0.7 * circ * (c - lift), 0.7 * circ * lift
@@ -229,6 +230,7 @@ def cases() -> dict:
         "CrownLand": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_crown_flows()),
         "OilTransport": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_land_flows(),
                              start_values={"phi_gap1": 0.0, "phi_gap2": 120.0, "phi_supply": 5.0}),
+        "FirstGroove": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_groove_flows(1)),
         "SecondGroove": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_groove_flows(2)),
         "ThirdGroove": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_groove_flows(3)),
         "ThirdLand": dict(stop_time=CYCLE_S, output_interval=CYCLE_S / 720, input=_third_land_flows(),

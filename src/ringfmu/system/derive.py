@@ -151,6 +151,7 @@ DERIVED = {
     "RingLinerLubrication": ring_liner_lubrication,
     "OilTransport": oil_transport,
     "ThirdLand": third_land,
+    "FirstGroove": lambda d: _groove_oil(d, 1),
     "SecondGroove": lambda d: _groove_oil(d, 2),
     "ThirdGroove": lambda d: _groove_oil(d, 3),
     "CrownLand": crown_land,

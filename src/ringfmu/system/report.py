@@ -50,13 +50,15 @@ def summary(result) -> list[str]:
                      f"released {rate('mdot_release'):.4g} g/h, up onto the second land through "
                      f"the second ring gap {rate('mdot_up_gap2'):.4g} g/h and groove 2 "
                      f"{rate('mdot_up_groove2'):.4g} g/h")
-    for unit, k, below in (("SecondGroove", 2, "the third land"), ("ThirdGroove", 3, "the crankcase")):
+    for unit, k, above, below in (("FirstGroove", 1, "the crown land", "land 2"),
+                                  ("SecondGroove", 2, "land 2", "land 3"),
+                                  ("ThirdGroove", 3, "land 3", "the crankcase")):
         if f"{unit}.m_oil_groove{k}" in cols:
             rate = _g_per_h(cols, last, unit)
-            down = "land3" if k == 2 else "crankcase"
+            down = f"land{k + 1}" if k < 3 else "crankcase"
             lines.append(f"groove {k}: {cols[f'{unit}.m_oil_groove{k}'][-1] * 1e6:.4g} mg of oil "
                          f"({cols[f'{unit}.fill{k}'][-1]:.3g} of its free volume), out onto "
-                         f"land {k} {rate(f'mdot_to_land{k}'):.4g} g/h and {below} "
+                         f"{above} {rate(f'mdot_to_land{k}'):.4g} g/h and {below} "
                          f"{rate(f'mdot_to_{down}'):.4g} g/h, of which ring pumping "
                          f"{rate(f'mdot_pumped{k}'):.4g} g/h")
     if "LinerVaporization.mdot_vap" in cols:

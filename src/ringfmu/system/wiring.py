@@ -6,8 +6,8 @@ scenario and the .ssp, and knows nothing of the ring pack itself)."""
 DEFAULT_SYSTEM = ("CrankKinematics", "EngineCycle", "GasNetwork", "RingDynamics",
                   "RingLinerLubrication", "OilTransport", "CrownLand", "LinerVaporization")
 #: units that may step slower than the crank-angle step and take replayed inputs
-SLOW_UNITS = ("OilTransport", "ThirdLand", "SecondGroove", "ThirdGroove", "CrownLand",
-              "LinerVaporization")
+SLOW_UNITS = ("OilTransport", "ThirdLand", "FirstGroove", "SecondGroove", "ThirdGroove",
+              "CrownLand", "LinerVaporization")
 #: the coupling of the present units: (source unit, output, target unit, input)
 CONNECTIONS = (
     ("CrankKinematics", "theta", "EngineCycle", "theta"),
@@ -58,6 +58,15 @@ CONNECTIONS = (
     ("ThirdLand", "mdot_up_groove2", "SecondGroove", "mdot_from_land3"),
     ("SecondGroove", "mdot_to_land2", "OilTransport", "mdot_from_groove2"),
     ("SecondGroove", "mdot_to_land3", "ThirdLand", "mdot_from_groove2"),
+    # groove 1's oil (FirstGroove): what the crown land blows down, back up onto its foot or
+    # down onto the second land's top
+    ("CrankKinematics", "a_p", "FirstGroove", "a_p"),
+    ("RingDynamics", "lift1", "FirstGroove", "lift1"),
+    *((("GasNetwork", q, "FirstGroove", q) for q in ("mdot_upper1", "mdot_lower1", "p_behind1"))),
+    ("GasNetwork", "T_gas_crown", "FirstGroove", "T_gas"),
+    ("CrownLand", "mdot_returned", "FirstGroove", "mdot_from_land1"),
+    ("FirstGroove", "mdot_to_land1", "CrownLand", "mdot_from_groove1"),
+    ("FirstGroove", "mdot_to_land2", "OilTransport", "mdot_from_groove1"),
     # groove 3's oil (ThirdGroove): the third land's release in, pumped and dragged back up
     # onto it, the rest to the crankcase under the oil ring and through the drain holes
     ("CrankKinematics", "a_p", "ThirdGroove", "a_p"),
@@ -124,6 +133,9 @@ CYCLE_COLUMNS = {
     "oil_groove2 [mg]": ("SecondGroove.m_oil_groove2@end", 1e6),
     "groove2_to_land2 [g/h]": ("SecondGroove.mdot_to_land2", 3.6e6),
     "groove2_to_land3 [g/h]": ("SecondGroove.mdot_to_land3", 3.6e6),
+    "oil_groove1 [mg]": ("FirstGroove.m_oil_groove1@end", 1e6),
+    "groove1_to_crown [g/h]": ("FirstGroove.mdot_to_land1", 3.6e6),
+    "groove1_to_land2 [g/h]": ("FirstGroove.mdot_to_land2", 3.6e6),
     "oil_groove3 [mg]": ("ThirdGroove.m_oil_groove3@end", 1e6),
     "groove3_to_land3 [g/h]": ("ThirdGroove.mdot_to_land3", 3.6e6),
     "groove3_to_crankcase [g/h]": ("ThirdGroove.mdot_to_crankcase", 3.6e6),
@@ -136,6 +148,7 @@ BALANCES = {"oil_balance_land2_drift [kg]": "OilTransport.m_balance@end",
              "oil_balance_vapor_drift [kg]": "LinerVaporization.m_balance@end",
              "oil_balance_crown_drift [kg]": "CrownLand.m_balance@end",
              "oil_balance_land3_drift [kg]": "ThirdLand.m_balance@end",
+             "oil_balance_groove1_drift [kg]": "FirstGroove.m_balance@end",
              "oil_balance_groove2_drift [kg]": "SecondGroove.m_balance@end",
              "oil_balance_groove3_drift [kg]": "ThirdGroove.m_balance@end"}
 #: gas in the network minus what came from the cylinder and left as blow-by: constant

@@ -5,8 +5,9 @@ inertia, seed 000 Eq. 11 and 15; throw-off of the bead the fire edge holds by
 capillarity, seed 001 Eq. 6-7; evaporation, seed 000 Eq. 19-24 with a laminar
 crevice's transfer coefficient), :mod:`ringfmu.physics.crown_settle` (its periodic state).
 
-Its sources are the oil the top ring scrapes up (RingLinerLubrication) and the oil the
-reverse gas carries up the top ring gap (OilTransport); what it throws off and
+Its sources are the oil the top ring scrapes up (RingLinerLubrication), the oil the
+reverse gas carries up the top ring gap (OilTransport) and, where the system has groove 1's
+oil, what that groove gives up over the ring's upper flank (FirstGroove); what it throws off and
 evaporates is the LOC that took the crown land's path, what the gas blows down over the
 top ring goes into groove 1.
 
@@ -63,6 +64,8 @@ def _interface():
                min=1.0, max=1e9),
         input_("T_gas_crown", 520.0, "K", "Gas temperature on the crown land", min=200.0, max=3000.0),
         input_("mdot_up_scrape", 0.0, "kg/s", "Oil the top ring leaves above itself at its TDC (its up-scraping)", **_OIL_IN),
+        input_("mdot_from_groove1", 0.0, "kg/s", "Oil groove 1 gives up over the top ring's upper "
+               "flank onto the land's foot (FirstGroove: ring pumping, gas drag)", **_OIL_IN),
         input_("mdot_reverse_oil", 0.0, "kg/s", "Oil the reverse gas carries up the top ring gap",
                **_OIL_IN),
         input_("settle", False, None, "On its rising edge the land takes the periodic state of "
@@ -108,7 +111,7 @@ class CrownLand(RingSlave):
 
     #: the inputs a step's drive is made of, recorded over the last cycle for a settle
     DRIVE_INPUTS = ("a_p", "mdot_topland", "mdot_gap1", "mdot_upper1", "p_crown", "T_gas_crown",
-                    "mdot_up_scrape", "mdot_reverse_oil")
+                    "mdot_up_scrape", "mdot_reverse_oil", "mdot_from_groove1")
 
     def check_parameters(self):
         return oil_problems(self) + species_problems(self)
@@ -132,7 +135,7 @@ class CrownLand(RingSlave):
         v = dict(zip(self.DRIVE_INPUTS, values))
         return cl.CrownDrive(v["a_p"], v["mdot_topland"], v["mdot_gap1"] + v["mdot_upper1"],
                              v["p_crown"], v["T_gas_crown"],
-                             v["mdot_up_scrape"] + v["mdot_reverse_oil"])
+                             v["mdot_up_scrape"] + v["mdot_reverse_oil"] + v["mdot_from_groove1"])
 
     def step(self, t, h):
         if self.settle and not self._settle_before:

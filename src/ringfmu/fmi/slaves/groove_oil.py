@@ -1,5 +1,5 @@
-"""SecondGroove and ThirdGroove units: the oil held in groove 2 (behind and beside the
-second ring) and in groove 3 (the oil control ring's).
+"""FirstGroove, SecondGroove and ThirdGroove units: the oil held in each ring's groove,
+behind and beside the ring.
 
 Physics: :mod:`ringfmu.physics.groove_oil` (the layers in the flank clearances and the
 back; inertia along the root wall, seed 000 Eq. 11; ring pumping, the squeeze of the
@@ -12,6 +12,12 @@ releases oil into it over the ring's upper flank (OilTransport ``mdot_release_gr
 the gas leaving the third land over the ring's lower flank carries oil into it (ThirdLand
 ``mdot_up_groove2``); it gives oil back onto the second land's foot (OilTransport
 ``mdot_from_groove2``) and onto the third land's top (ThirdLand ``mdot_from_groove2``).
+
+Groove 1 takes what the gas blows down over the top ring from the crown land (CrownLand
+``mdot_returned``) and gives it back onto the crown land's foot (CrownLand
+``mdot_from_groove1``) or onto the second land's top row (OilTransport
+``mdot_from_groove1``); nothing comes into it from below (the second land's upper flank is
+a wall but at the top ring gap, seed 000).
 
 Groove 3 takes what the third land releases into it (ThirdLand ``mdot_release_groove3``)
 and gives back onto the third land's foot what the oil control ring pumps and the gas
@@ -55,12 +61,22 @@ class GrooveRole:
     defaults: tuple
     below: str
     drain: bool = False
+    #: the gas leaving the land below over the ring's lower flank carries its oil in
+    carried_up: bool = True
 
     @property
     def to_below(self) -> str:
         return f"land{self.k + 1}" if self.below != "crankcase" else "crankcase"
 
+    @property
+    def from_below(self) -> bool:
+        return self.below != "crankcase" and self.carried_up
 
+
+#: groove 1: the second land's upper flank is a wall but at the top ring gap (seed 000),
+#: so nothing comes up into it from below
+FIRST = GrooveRole(1, (2.7e-3, 4.0e-3, 2.5e-3, 3.4e-3, 0.35e-3, 490.0), "OilTransport",
+                   carried_up=False)
 SECOND = GrooveRole(2, (2.3e-3, 4.0e-3, 2.0e-3, 3.4e-3, 0.30e-3, 445.0), "ThirdLand")
 THIRD = GrooveRole(3, (3.3e-3, 3.0e-3, 3.0e-3, 2.4e-3, 0.25e-3, 430.0), "crankcase", drain=True)
 
@@ -100,10 +116,10 @@ def _interface(r: GrooveRole):
                min=1.0, max=1e9),
         input_("T_gas", 450.0, "K", "Gas temperature in the groove", min=200.0, max=3000.0),
         input_(f"mdot_from_land{k}", 0.0, "kg/s", f"Oil land {k} releases into the groove over "
-               f"the ring's upper flank", **_OIL_IN),
+               f"the ring's upper flank{' (the crown land blows it down)' if k == 1 else ''}",
+               **_OIL_IN),
         *((input_(f"mdot_from_land{k + 1}", 0.0, "kg/s", f"Oil the gas carries in from land "
-                  f"{k + 1} over the ring's lower flank", **_OIL_IN),)
-          if r.below != "crankcase" else ()),
+                  f"{k + 1} over the ring's lower flank", **_OIL_IN),) if r.from_below else ()),
         input_("settle", False, None, "On its rising edge the groove takes the periodic state of "
                "the last cycle's inputs (4 pi / omega)"),
     )
@@ -145,7 +161,7 @@ class GrooveOil(RingSlave):
     def _drive_inputs(self) -> tuple:
         k, r = self.role.k, self.role
         return ("a_p", f"lift{k}", f"mdot_upper{k}", f"mdot_lower{k}", f"p_behind{k}", "T_gas",
-                f"mdot_from_land{k}", *((f"mdot_from_land{k + 1}",) if r.below != "crankcase" else ()),
+                f"mdot_from_land{k}", *((f"mdot_from_land{k + 1}",) if r.from_below else ()),
                 *(("mdot_drain",) if r.drain else ()))
 
     def check_parameters(self):
@@ -171,7 +187,7 @@ class GrooveOil(RingSlave):
 
     def _drive(self, values) -> go.GrooveDrive:
         a_p, lift, upper, lower, p, T_gas, from_above, *rest = values
-        from_below = rest.pop(0) if self.role.below != "crankcase" else 0.0
+        from_below = rest.pop(0) if self.role.from_below else 0.0
         drain = rest.pop(0) if self.role.drain else 0.0
         circ, rho0 = self.groove.circumference, self.oil.rho0
         q_gas = circ * p / (R_AIR * T_gas)  # [kg/s] per m^2/s of volume flow per circumference
@@ -238,6 +254,17 @@ class GrooveOil(RingSlave):
         self.m_settled = st.settled * per_m2
         self.m_balance = go.balance(st) * per_m2
         self.settle_cycles = float(self._settle_cycles)
+
+
+class FirstGroove(GrooveOil):
+    """Oil in groove 1: what the crown land blows down in, out onto the crown land's foot
+    and the second land's top by ring pumping and the gas."""
+
+    description = ("Oil in the top ring's groove: inertia (seed 000 Eq. 11), ring pumping and "
+                   "gas drag (Eq. 15) move what the crown land blows down into it back up or "
+                   "down onto the second land")
+    role = FIRST
+    interface = _interface(FIRST)
 
 
 class SecondGroove(GrooveOil):

@@ -106,7 +106,10 @@ SECOND = LandRole(2, "crown", "mdot_loc_gap1", "m_loc", "LOC: oil carried up thr
                   (("mdot_from_gap2", 1, "Oil the gas carries up through the second ring gap from "
                     "the third land (ThirdLand)"),
                    ("mdot_from_groove2", 2, "Oil the gas carries up through groove 2 from the "
-                    "third land, over the second ring's upper flank (ThirdLand)")),
+                    "third land, over the second ring's upper flank (ThirdLand, or SecondGroove's "
+                    "mdot_to_land2)"),
+                   ("mdot_from_groove1", 3, "Oil out of groove 1 over the top ring's lower flank, "
+                    "evenly along the land's top row (FirstGroove's mdot_to_land2)")),
                   True, (6.0e-3, 0.30e-3, 0.3e-3, 460.0), (0.45e-3, 0.7e-3), 0.30e-3)
 THIRD = LandRole(3, "land2", "mdot_up_gap2", "m_up", "Oil carried up through the second ring "
                  "gap onto the second land",
