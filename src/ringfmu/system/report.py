@@ -76,7 +76,9 @@ def _crown_lines(cols, last) -> list[str]:
     supplied, t = cols["CrownLand.m_supplied"][last], cols["time"][last]
     fed = (supplied[-1] - supplied[0]) / (t[-1] - t[0]) * 3.6e6 if t[-1] > t[0] else 0.0
     lines = [f"crown land: {cols['CrownLand.m_oil_crown'][-1] * 1e6:.4g} mg of oil, supplied "
-             f"{fed:.4g} g/h (up-scraping and reverse flow), thrown off {rate('mdot_throw_off'):.4g} "
+             f"{fed:.4g} g/h (up-scraping, reverse flow"
+             f"{', groove 1' if 'FirstGroove.m_oil_groove1' in cols else ''}), thrown off "
+             f"{rate('mdot_throw_off'):.4g} "
              f"g/h, evaporated {rate('mdot_vap_crown'):.4g} g/h, blown into groove 1 "
              f"{rate('mdot_returned'):.4g} g/h"]
     if "LinerVaporization.mdot_vap" in cols:
