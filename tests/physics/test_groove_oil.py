@@ -137,3 +137,19 @@ def test_drain_holes_take_the_backs_oil_and_leave_the_clearances():
     assert st.moved[go.DRAINED] == pytest.approx(5e-8 - st.oil[[go.UP_BACK, go.DOWN_BACK]].sum(),
                                                  rel=1e-12)
     assert abs(go.balance(st) - 6e-8) < 1e-20  # what was there at the start was not supplied
+
+
+def test_the_periodic_state_is_the_same_from_an_empty_and_from_a_full_groove():
+    """Started full, the groove does not stop at the first state that changes little
+    beside what it holds (a hundred cycles' supply): it reaches the one it reaches from
+    empty, whose outflow is the supply."""
+    drives, dts = _cycle()
+    empty = go.settle(G, go.initial_state(), drives, dts, 1e-6)
+    full = go.settle(G, go.GrooveState(np.array([0.0, 0.4, 0.0, 0.4]) * G.free, 0.0), drives,
+                     dts, 1e-6)
+    assert empty.converged and full.converged
+    np.testing.assert_allclose(full.oil, empty.oil, rtol=1e-4, atol=1e-9 * empty.oil.sum())
+    st = go.GrooveState(full.oil.copy(), drives[-1].lift)
+    for d, dt in zip(drives, dts):
+        st = go.step(G, st, d, dt)
+    assert st.moved[list(go.OUT)].sum() == pytest.approx(st.moved[go.SUPPLIED], rel=1e-5)

@@ -220,8 +220,10 @@ class SettleReport:
 def settle(g: Groove, st: GrooveState, drives, dts, tol: float, max_cycles: int = 5000) -> SettleReport:
     """The layers one cycle of ``drives`` (steps ``dts``, the ring starting where the
     cycle ends) leaves as it found them: the cycle changes the groove's oil by at most
-    ``tol`` of the cycle's supply (or of the oil held, where that is more).  Exact cycle
-    maps, Anderson-mixed (:mod:`.anderson`)."""
+    ``tol`` of the cycle's supply (of the oil held only where that supply is below
+    round-off of it, 1e-12: a groove holding a hundred cycles' supply, judged by what
+    it held, stopped while it still filled or drained by a tenth of the supply a cycle).
+    Exact cycle maps, Anderson-mixed (:mod:`.anderson`)."""
     supplied = float(sum(sum(d.q_in) * dt for d, dt in zip(drives, dts)))
 
     def cycle(x):
@@ -234,7 +236,7 @@ def settle(g: Groove, st: GrooveState, drives, dts, tol: float, max_cycles: int 
     xs, gs, change = [], [], math.inf
     for n in range(1, max_cycles + 1):
         y = cycle(x)
-        change = float(np.abs(y - x).sum()) / max(supplied, float(x.sum()), 1e-300)
+        change = float(np.abs(y - x).sum()) / max(supplied, 1e-12 * float(x.sum()), 1e-300)
         if change <= tol:
             return SettleReport(y, n, True, change)
         xs.append(x), gs.append(y)
