@@ -276,7 +276,7 @@ class Equilibrium:
                       and u.variables["settle"].type == "Boolean"]
         self.order = settle_stages([u.name for u in self.units], master.ex.links)
         self.stages = len(self.order)
-        # what the settling units hand each other (the lands' and groove 2's oil): settled
+        # what the settling units hand each other (the lands' and grooves' oil): settled
         # one after the other, the last one's change reaches the others only by stepping
         settling = {u.name for u in self.units}
         self.handed = sorted({(s.name, o) for s, o, d, _ in master.ex.links
