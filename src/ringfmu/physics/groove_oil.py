@@ -23,8 +23,8 @@ What moves it, per step, in this order:
   at mid-length); oil beyond it while the ring does not close it runs on into the back;
 * the gas through a flank clearance drags the oil by seed 000 Eq. 15 (beta = t / H, held
   at BETA_MAX as on the lands): gas leaving the groove takes the clearance's oil onto
-  the land (H = s) and the back's into the clearance (H = W); gas coming in takes the
-  clearance's oil into the back; backward Euler in the step (monotone, the layers stay
+  the land (H = s plus the seated flank's residual gap, RESIDUAL_GAP) and the back's
+  into the clearance (H = W); gas coming in takes the clearance's oil into the back; backward Euler in the step (monotone, the layers stay
   >= 0), mass exact;
 * drain holes in the root (the oil control ring's groove): the gas out through them drags
   the backs' layers along the root (Eq. 15, H = W) and out;
@@ -47,6 +47,10 @@ from . import anderson
 from .land_kernel import shear_factor  # Eq. 15, beta held at land_kernel.BETA_CAP
 
 UP, DOWN = 0, 1
+#: gas channel of a seated flank [m]: the flank gap at zero contact pressure (seed 001
+#: Eq. 3's equivalent gap height; GasNetwork's residual_gap), so that a film in a closed
+#: clearance is not dragged as if it filled a channel of no depth
+RESIDUAL_GAP = 0.25e-6
 #: the layers: each flank's clearance (under or over the ring) and back
 UP_GAP, UP_BACK, DOWN_GAP, DOWN_BACK = range(4)
 #: the accumulated volumes per circumference [m^2]: supplied, pumped out over the upper
@@ -160,14 +164,15 @@ def _flank(g: Groove, oil, gap: int, back: int, s0: float, s1: float, q_out: flo
         oil[gap] -= extra
         oil[back] += extra - pumped
     blown = 0.0
+    H = max(s1, 0.0) + RESIDUAL_GAP  # the gas passes a seated flank through its roughness
     if q_out > 0.0:
-        blown = dragged(oil[gap], g.covered, s1, q_out, mu_ratio, dt)
+        blown = dragged(oil[gap], g.covered, H, q_out, mu_ratio, dt)
         oil[gap] -= blown
         fed = dragged(oil[back], g.back, g.width, q_out, mu_ratio, dt)
         oil[back] -= fed
         oil[gap] += fed
     elif q_out < 0.0:
-        inward = dragged(oil[gap], g.covered, s1, -q_out, mu_ratio, dt)
+        inward = dragged(oil[gap], g.covered, H, -q_out, mu_ratio, dt)
         oil[gap] -= inward
         oil[back] += inward
     return pumped, blown
