@@ -151,14 +151,14 @@ class GrooveOil(RingSlave):
 
     role: GrooveRole = SECOND
     default_experiment_times = (0.0, 0.06, 1.0 / 12000.0)
-    shared_state = ("groove", "oil")
+    shared_state = ("groove", "oil", "_drive_inputs", "_oil_at_groove")
 
     def _v(self, name: str) -> float:
         """A variable of this groove by its name without the number (``lift`` is lift2)."""
         return float(getattr(self, f"{name}{self.role.k}"))
 
-    @property
-    def _drive_inputs(self) -> tuple:
+    def _inputs(self) -> tuple:
+        """The inputs a step's drive is made of, in :meth:`_drive`'s order."""
         k, r = self.role.k, self.role
         return ("a_p", f"lift{k}", f"mdot_upper{k}", f"mdot_lower{k}", f"p_behind{k}", "T_gas",
                 f"mdot_from_land{k}", *((f"mdot_from_land{k + 1}",) if r.from_below else ()),
@@ -180,6 +180,10 @@ class GrooveOil(RingSlave):
         self.groove = go.Groove(width, self._v("groove_depth"), self._v("width") - self._v("c_land"),
                                 width - self._v("height"), math.pi * self.bore)
         self.oil = make_oil(self)
+        self._drive_inputs = self._inputs()
+        T = self._v("T_groove")  # a parameter: the oil's viscosities once, not per step
+        mu_oil = float(oil_props.viscosity(self.oil, T))
+        self._oil_at_groove = (mu_oil, mu_oil / float(oil_props.density(self.oil, T)))
         self.state = go.initial_state()
         self._rates = np.zeros(3)  # onto the land above, below, pumped [kg/s] over the last step
         self._record, self._recorded, self._settle_before, self._settle_cycles = [], 0.0, False, 0
@@ -191,12 +195,10 @@ class GrooveOil(RingSlave):
         drain = rest.pop(0) if self.role.drain else 0.0
         circ, rho0 = self.groove.circumference, self.oil.rho0
         q_gas = circ * p / (R_AIR * T_gas)  # [kg/s] per m^2/s of volume flow per circumference
-        T = self._v("T_groove")
-        mu_oil = float(oil_props.viscosity(self.oil, T))
-        rho_oil = float(oil_props.density(self.oil, T))
+        mu_oil, nu_oil = self._oil_at_groove
         return go.GrooveDrive(a_p, lift, (from_above / (rho0 * circ), from_below / (rho0 * circ)),
                               (-upper / q_gas, lower / q_gas), float(gas_viscosity(T_gas)) / mu_oil,
-                              mu_oil / rho_oil, drain / q_gas)
+                              nu_oil, drain / q_gas)
 
     def step(self, t, h):
         k, clearance = self.role.k, self.groove.clearance
