@@ -15,9 +15,17 @@ def _display(values, unit, display):
     return values * factor + offset
 
 
+def _mean(cols, key, last) -> float:
+    """The mean of ``key`` over the steps of the last cycle: its values at their ends.
+    ``last`` also holds the cycle's start, the previous cycle's last step (for a slow
+    unit's rate, the mean of its last step: groove 2's 557 g/h into the third land put
+    that land's mean supply 0.55 % high, as if it were filling)."""
+    return float(np.mean(cols[key][last][1:]))
+
+
 def _g_per_h(cols, last, unit: str):
     """The mean over the last cycle of one of ``unit``'s rates [kg/s], in g/h, by name."""
-    return lambda key: float(np.mean(cols[f"{unit}.{key}"][last])) * 3.6e6
+    return lambda key: _mean(cols, f"{unit}.{key}", last) * 3.6e6
 
 
 def summary(result) -> list[str]:
@@ -33,9 +41,9 @@ def summary(result) -> list[str]:
                          f"{th[i] % 720.0:6.1f} deg")
     if "GasNetwork.blowby_std" in cols:
         gap1 = cols["GasNetwork.mdot_gap1"][last]
-        lines.append(f"blow-by {np.mean(cols['GasNetwork.blowby_std'][last]) * 6e4:.2f} L/min "
-                     f"(standard conditions), {np.mean(cols['GasNetwork.blowby'][last]) * 3.6e6:.1f} g/h; "
-                     f"reverse flow in the top ring gap over {np.mean(gap1 < 0) * 720:.0f} deg")
+        lines.append(f"blow-by {_mean(cols, 'GasNetwork.blowby_std', last) * 6e4:.2f} L/min "
+                     f"(standard conditions), {_mean(cols, 'GasNetwork.blowby', last) * 3.6e6:.1f} g/h; "
+                     f"reverse flow in the top ring gap over {np.mean(gap1[1:] < 0) * 720:.0f} deg")
     if "EngineCycle.imep" in cols:
         lines.append(f"IMEP {cols['EngineCycle.imep'][-1] / 1e5:.2f} bar")
     if "OilTransport.m_oil_land2" in cols:
@@ -82,7 +90,7 @@ def _crown_lines(cols, last) -> list[str]:
              f"g/h, evaporated {rate('mdot_vap_crown'):.4g} g/h, blown into groove 1 "
              f"{rate('mdot_returned'):.4g} g/h"]
     if "LinerVaporization.mdot_vap" in cols:
-        liner = np.mean(cols["LinerVaporization.mdot_vap"][last]) * 3.6e6
+        liner = _mean(cols, "LinerVaporization.mdot_vap", last) * 3.6e6
         crown = rate("mdot_throw_off") + rate("mdot_vap_crown")
         lines.append(f"LOC by path: {liner + crown:.4g} g/h = liner vaporization {liner:.4g} + "
                      f"crown land {crown:.4g} (throw-off and evaporation)")
