@@ -153,3 +153,19 @@ def test_the_periodic_state_is_the_same_from_an_empty_and_from_a_full_groove():
     for d, dt in zip(drives, dts):
         st = go.step(G, st, d, dt)
     assert st.moved[list(go.OUT)].sum() == pytest.approx(st.moved[go.SUPPLIED], rel=1e-5)
+
+
+def test_a_settle_with_a_floor_passes_on_its_supply_to_within_the_floor():
+    """The floor (a rate) ends a settle sooner, and what the groove passes on then differs
+    from its supply by at most tol of it plus the floor over the cycle (the balance)."""
+    drives, dts = _cycle()
+    period, supply = sum(dts), 1e-6 * sum(dts)
+    plain = go.settle(G, go.initial_state(), drives, dts, 1e-10)
+    floor = 1e-3 * supply / period
+    report = go.settle(G, go.initial_state(), drives, dts, 1e-10, floor)
+    assert report.converged and report.cycles < plain.cycles
+    st = go.GrooveState(report.oil.copy(), drives[-1].lift)
+    for d, dt in zip(drives, dts):
+        st = go.step(G, st, d, dt)
+    out = st.moved[list(go.OUT)].sum()
+    assert abs(out - st.moved[go.SUPPLIED]) <= (1e-10 + 1e-3) * st.moved[go.SUPPLIED]

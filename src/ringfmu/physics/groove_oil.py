@@ -222,14 +222,21 @@ class SettleReport:
     change: float
 
 
-def settle(g: Groove, st: GrooveState, drives, dts, tol: float, max_cycles: int = 5000) -> SettleReport:
+def settle(g: Groove, st: GrooveState, drives, dts, tol: float, floor: float = 0.0,
+           max_cycles: int = 5000) -> SettleReport:
     """The layers one cycle of ``drives`` (steps ``dts``, the ring starting where the
     cycle ends) leaves as it found them: the cycle changes the groove's oil by at most
     ``tol`` of the cycle's supply (of the oil held only where that supply is below
     round-off of it, 1e-12: a groove holding a hundred cycles' supply, judged by what
-    it held, stopped while it still filled or drained by a tenth of the supply a cycle).
-    Exact cycle maps, Anderson-mixed (:mod:`.anderson`)."""
+    it held, stopped while it still filled or drained by a tenth of the supply a cycle),
+    plus ``floor`` [m^2/s per circumference] over the cycle.  Exact cycle maps,
+    Anderson-mixed (:mod:`.anderson`).
+
+    The floor: groove 1 at the seed 004 full load gets 4e-14 kg a cycle (2 ug/h), and
+    after 5000 mixed cycles its oil still changed by 4 % of that, round-off of the 0.1 mg
+    it holds; what it then passes on is off by 0.1 ug/h."""
     supplied = float(sum(sum(d.q_in) * dt for d, dt in zip(drives, dts)))
+    below = floor * float(sum(dts))  # [m^2 per circumference] over the cycle
 
     def cycle(x):
         s = GrooveState(x.copy(), drives[-1].lift)
@@ -241,12 +248,13 @@ def settle(g: Groove, st: GrooveState, drives, dts, tol: float, max_cycles: int 
     xs, gs, change = [], [], math.inf
     for n in range(1, max_cycles + 1):
         y = cycle(x)
-        change = float(np.abs(y - x).sum()) / max(supplied, 1e-12 * float(x.sum()), 1e-300)
-        if change <= tol:
-            return SettleReport(y, n, True, change)
+        scale = max(supplied, 1e-12 * float(x.sum()), 1e-300)
+        change = float(np.abs(y - x).sum())
+        if change <= tol * scale + below:
+            return SettleReport(y, n, True, change / scale)
         xs.append(x), gs.append(y)
         xs, gs = xs[-6:], gs[-6:]
         x = anderson.mix(xs, gs)
         if x is None or np.any(x < 0.0):
             x = y
-    return SettleReport(x, max_cycles, False, change)
+    return SettleReport(x, max_cycles, False, change / scale)

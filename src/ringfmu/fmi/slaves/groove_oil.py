@@ -99,6 +99,10 @@ def _interface(r: GrooveRole):
         parameter("settle_tol", 1e-4, None, "A settle ends when one cycle changes the groove's "
                   "oil by at most this share of the cycle's supply (or of the oil held)",
                   min=1e-12, max=0.5),
+        # as the master's LOC_FLOOR: a change below it is all but nil beside any LOC
+        parameter("settle_floor", 1e-6 / 3.6e6, "kg/s", "... plus this rate over the cycle "
+                  "(a groove fed a few ug/h settles to within it)", display_unit="g/h",
+                  min=0.0, max=1e-6),
     )
     gas = dict(min=-10.0, max=10.0)
     below = "the crankcase" if r.below == "crankcase" else f"land {k + 1}"
@@ -227,8 +231,9 @@ class GrooveOil(RingSlave):
         k = self.role.k
         values, dts = last_cycle.recorded(self._record, self._recorded, 4.0 * math.pi / self.omega,
                                           f"groove {k}", t)
+        floor = self.settle_floor / (self.oil.rho0 * self.groove.circumference)
         report = go.settle(self.groove, self.state, [self._drive(v) for v in values], dts,
-                           self.settle_tol)
+                           self.settle_tol, floor)
         if not report.converged:
             raise FmiError(f"settle of groove {k} at t = {t:g} s: its oil did not repeat within "
                            f"settle_tol = {self.settle_tol:g} after {report.cycles} cycles (change "
