@@ -128,7 +128,7 @@ def test_a_loc_that_is_all_but_nil_counts_as_repeating_a_real_one_must_repeat():
 
     key = ("OilTransport", "mdot_loc_gap1")
     eq = Equilibrium.__new__(Equilibrium)
-    eq.on, eq.tol, eq.watched, eq.stages, eq.handed = True, TOL, [key], 1, []
+    eq.on, eq.tol, eq.watched, eq.stages, eq.handed, eq.seen, eq.rounds = True, TOL, [key], 1, [], {}, 1
     cycle = lambda a, b: SimpleNamespace(settle_cycle=2, cycle=10, rows=[{key: a}, {key: b}])  # noqa: E731
     assert eq.reached(cycle(4.26e-16, 4.24e-16))
     assert not eq.reached(cycle(1.0e-6, 1.0e-6 * (1 + 3 * TOL)))  # 3.6 g/h, 0.3 % apart
@@ -191,3 +191,37 @@ def test_units_settle_again_while_the_oil_they_hand_each_other_changes():
         eq.end_of_cycle(st)
     assert eq.rounds == 2 and eq.reached(st)
     assert ROUNDS >= 2
+
+
+def test_units_settle_again_while_a_unit_gets_other_oil_than_its_settle_saw():
+    """The oil a unit gets may repeat cycle after cycle and still not be what the unit
+    settled on (a land settled, then the groove feeding it settled and passes on more):
+    that land is filling, so the units settle once more; a round whose settles all saw
+    what they now get ends it."""
+    from types import SimpleNamespace as NS
+
+    from ringfmu.master.strategies import Equilibrium
+
+    fmu = NS(setBoolean=lambda vr, v: None, setReal=lambda vr, v: None)
+    settle = NS(causality="input", type="Boolean", valueReference=7)
+    units = [NS(name=n, variables={"settle": settle}, fmu=fmu) for n in ("Land", "Groove")]
+    links = [(units[0], "to_groove", units[1], 1), (units[1], "to_land", units[0], 2)]
+    master = NS(units=units, ex=NS(links=links), replay=NS(on=True), driver=None)
+    eq = Equilibrium(master, True, 1e-3, ["Land.loc"])
+    assert eq.into == {"Land": [("Groove", "to_land")], "Groove": [("Land", "to_groove")]}
+    st = NS(replaying=True, since_check=1, settle_cycle=None, cycle=0, events=[], rows=[])
+    # the groove passes on 5 until its last settle of the round (stage 3, run in cycle 4:
+    # after the land's last), then 6, the same cycle after cycle
+    assert eq.order == [["Land"], ["Groove"], ["Land"], ["Groove"]]
+    for c in range(eq.stages + 2):
+        st.rows.append({("Land", "loc"): 1.0, ("Groove", "to_land"): 6.0 if c >= eq.stages else 5.0,
+                        ("Land", "to_groove"): 1.0})
+        eq.end_of_cycle(st)
+        st.cycle += 1
+    st.cycle -= 1
+    assert eq.rounds == 2 and "round 2" in st.events[-2][1]
+    for _ in range(eq.stages + 1):  # in round 2 every settle sees 6
+        st.cycle += 1
+        st.rows.append({("Land", "loc"): 1.0, ("Groove", "to_land"): 6.0, ("Land", "to_groove"): 1.0})
+        eq.end_of_cycle(st)
+    assert eq.rounds == 2 and not eq._stale(st) and eq.reached(st)

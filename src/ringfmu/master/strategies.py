@@ -257,9 +257,11 @@ class Equilibrium:
     feed each other (the second and third lands through the second ring gap) settle in
     turn, twice over (:func:`settle_stages`); where the oil they hand each other (the
     cycle means of the outputs linking two settling units) does not repeat within ``tol``
-    of itself the cycle after, they all settle once more on it, up to ``ROUNDS`` rounds
-    (land 3 filled by 1.5 % a cycle after the second land, the third and groove 2 had
-    settled twice each at the throttled seed 004 load).  The run then stops at the end
+    of itself the cycle after, or where it differs by more from what the unit it goes to
+    saw at its last settle (that unit is then not periodic under what it gets: the lands
+    ended 0.7 % short of passing on their supply), they all settle once more on it, up to
+    ``ROUNDS`` rounds (land 3 filled by 1.5 % a cycle after the second land, the third and
+    groove 2 had settled twice each at the throttled seed 004 load).  The run then stops at the end
     of the first cycle after the last settle at which that oil repeats and the watched
     per-cycle means (the LOC by mechanism) repeat the cycle before within ``tol`` of their
     total, or by under ``LOC_FLOOR``: a LOC that is all but nil (1e-9 g/h beside a 10 g/h supply) can
@@ -281,6 +283,11 @@ class Equilibrium:
         settling = {u.name for u in self.units}
         self.handed = sorted({(s.name, o) for s, o, d, _ in master.ex.links
                               if s.name in settling and d.name in settling and s is not d})
+        # each unit's share of it, and the cycle means of that share its last settle saw
+        self.into = {n: sorted({(s.name, o) for s, o, d, _ in master.ex.links
+                                if d.name == n and s.name in settling and s is not d})
+                     for n in settling}
+        self.seen: dict = {}
         self.rounds = 1
         # units driven by a recorded cycle, none feeding another (a sweep's oil transport):
         # their inputs repeat from the first cycle on, so they can settle after it
@@ -303,17 +310,24 @@ class Equilibrium:
             st.settle_cycle = st.cycle
         if st.settle_cycle is None:
             return
-        if (self.handed and self.rounds < ROUNDS and st.cycle == st.settle_cycle + self.stages + 1
-                and not self._repeats(st, self.handed, self.tol)):
-            # the oil they pass on still moves: all of them settle once more, on it
-            self.rounds += 1
-            st.settle_cycle = st.cycle
-            st.events.append((st.cycle, f"equilibrium: the oil the settled units pass on "
-                                        f"still changes; round {self.rounds} of their settles"))
+        if self.handed and st.cycle == st.settle_cycle + self.stages + 1:
+            stale = self._stale(st)
+            if self.rounds < ROUNDS and (stale or not self._repeats(st, self.handed, self.tol)):
+                # the oil they pass on still moves, or is not what a unit settled on: all
+                # of them settle once more, on it
+                self.rounds += 1
+                st.settle_cycle = st.cycle
+                st.events.append((st.cycle, f"equilibrium: the oil the settled units pass on "
+                                            f"still changes; round {self.rounds} of their settles"))
+            elif stale:
+                st.events.append((st.cycle, f"equilibrium: after {ROUNDS} rounds of settles, "
+                                            f"not periodic by {stale}"))
         stage = st.cycle - st.settle_cycle  # this cycle's settle stage, the last one's off
         self._set(stage - 1, False)
         if stage < self.stages:
             names = self._set(stage, True)
+            # a unit settles on the cycle just ended: the oil handed to it then
+            self.seen.update({n: {k: st.rows[-1].get(k, 0.0) for k in self.into[n]} for n in names})
             st.events.append((st.cycle, f"equilibrium: {', '.join(names)} "
                                         f"settle{'s' if len(names) == 1 else ''} on the "
                                         + ("replayed cycle" if stage == 0 and self.rounds == 1
@@ -334,7 +348,22 @@ class Equilibrium:
         a, b = st.rows[-2], st.rows[-1]
         total = sum(abs(b.get(k, 0.0)) for k in self.watched)
         return (all(abs(b.get(k, 0.0) - a.get(k, 0.0)) <= self.tol * total + LOC_FLOOR
-                    for k in self.watched) and self._repeats(st, self.handed, self.tol))
+                    for k in self.watched) and self._repeats(st, self.handed, self.tol)
+                and (self.rounds >= ROUNDS or not self._stale(st)))
+
+    def _stale(self, st) -> str:
+        """Where the oil handed to a unit differs from what its last settle saw by more
+        than tol of itself (or LOC_FLOOR): its settled state is then not periodic under
+        what it gets (a land stepped on 0.7 % short of passing on its supply).  The worst
+        such input, '' for none."""
+        now, worst = st.rows[-1], (0.0, "")
+        for n, seen in self.seen.items():
+            for k, was in seen.items():
+                off = abs(now.get(k, 0.0) - was) - LOC_FLOOR
+                if off > self.tol * abs(now.get(k, 0.0)) and off / max(abs(was), 1e-300) > worst[0]:
+                    worst = (off / max(abs(was), 1e-300), f"{n}'s {'.'.join(k)} {was:.4g} -> "
+                                                          f"{now.get(k, 0.0):.4g} since its settle")
+        return worst[1]
 
     @staticmethod
     def _repeats(st, keys, tol) -> bool:
