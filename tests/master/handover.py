@@ -3,15 +3,7 @@ lands, the grooves): each one's supply is what its sources sent, but for what is
 way."""
 import numpy as np
 
-#: each unit's inputs of oil coming in (mdot_supply_streak is a part of mdot_supply)
-OIL_INPUTS = {"OilTransport": ("mdot_supply", "mdot_from_gap2", "mdot_from_groove2",
-                               "mdot_from_groove1"),
-              "ThirdLand": ("mdot_supply", "mdot_from_gap2", "mdot_from_groove2",
-                            "mdot_from_groove3"),
-              "SecondGroove": ("mdot_from_land2", "mdot_from_land3"),
-              "FirstGroove": ("mdot_from_land1",),
-              "CrownLand": ("mdot_up_scrape", "mdot_reverse_oil", "mdot_from_groove1"),
-              "ThirdGroove": ("mdot_from_land3",)}
+from ringfmu.system.wiring import OIL_INPUTS
 
 
 def check(sc, res) -> dict:

@@ -141,6 +141,25 @@ def test_scenario_mistakes_are_one_line_naming_the_file_and_key(fmu_dir, tmp_pat
     assert str(path) in str(err.value) and "\n" not in str(err.value)
 
 
+@pytest.mark.parametrize("units, unfed, source", [
+    (["FirstGroove"], "FirstGroove", "CrownLand"),  # groove 1 takes only what the crown land blows down
+    (["ThirdGroove", "CrownLand"], "ThirdGroove", "ThirdLand"),
+    (["SecondGroove", "CrownLand"], None, None),  # the second land releases into groove 2
+])
+def test_a_unit_no_listed_unit_puts_oil_into_is_refused(fmu_dir, tmp_path, units, unfed, source):
+    """A groove listed without the land that feeds it would hold no oil, run after run."""
+    path = tmp_path / "variant.toml"
+    listed = [u for u in wiring.DEFAULT_SYSTEM if u != "CrownLand"] + units
+    path.write_text(DEFAULT.read_text() + f"\n[system]\nunits = {listed!r}\n".replace("'", '"'))
+    if unfed is None:
+        assert set(units) <= set(scenario.load(path, fmu_dir).units)
+        return
+    with pytest.raises(ScenarioError, match=rf"lists {unfed} but none of the units that put oil "
+                                            rf"into it \({source}\)") as err:
+        scenario.load(path, fmu_dir)
+    assert str(path) in str(err.value) and "\n" not in str(err.value)
+
+
 def test_the_command_line_prints_one_line_and_no_traceback(fmu_dir, tmp_path, capsys):
     path = _variant(tmp_path, 'speed = "2000 rpm"', "speed = 1800")
     assert main(["--dest", str(fmu_dir), "simulate", str(path), "--cycles", "1", "--quiet"]) == 2

@@ -167,6 +167,10 @@ def load(path, fmu_dir="fmus") -> Scenario:
     files = _foreign_fmus(path, system.get("fmus", {}), listed)
     known = interfaces(listed, fmu_dir, files)
     connections = wiring.connections(listed) + _connections(path, system.get("connections", []), known)
+    for unit, sources in wiring.unfed(listed, connections).items():
+        raise ScenarioError(f"{path}: [system] units lists {unit} but none of the units that "
+                            f"put oil into it ({', '.join(sources)}): it would hold none; list "
+                            f"one of them too, or leave {unit} out")
     derived = derive.unit_parameters(desc, listed)
     for unit, values in derived.items():
         missing = sorted(set(values) - set(known[unit][0]))

@@ -107,6 +107,30 @@ def connections(units) -> tuple:
     return tuple(c for c in CONNECTIONS if BYPASSED.get(c) not in units)
 
 
+#: the oil that comes into each unit holding oil, by input (mdot_supply_streak is a part
+#: of mdot_supply)
+OIL_INPUTS = {"OilTransport": ("mdot_supply", "mdot_from_gap2", "mdot_from_groove2",
+                               "mdot_from_groove1"),
+              "ThirdLand": ("mdot_supply", "mdot_from_gap2", "mdot_from_groove2",
+                            "mdot_from_groove3"),
+              "SecondGroove": ("mdot_from_land2", "mdot_from_land3"),
+              "FirstGroove": ("mdot_from_land1",),
+              "CrownLand": ("mdot_up_scrape", "mdot_reverse_oil", "mdot_from_groove1"),
+              "ThirdGroove": ("mdot_from_land3",)}
+
+
+def unfed(units, links) -> dict:
+    """The oil units of ``units`` that no unit among them feeds with oil (``links``:
+    (source, output, unit, input)): {unit: the units that would}.  Such a unit holds
+    nothing and passes nothing on, whatever the run."""
+    out = {}
+    for unit, inputs in OIL_INPUTS.items():
+        if unit in units and not any(d == unit and i in inputs and s in units
+                                     for s, _, d, i in links):
+            out[unit] = sorted({s for s, _, d, i in CONNECTIONS if d == unit and i in inputs})
+    return out
+
+
 #: the unit outputs giving LOC per mechanism [kg/s]
 LOC_SOURCES = {"up_scraping": "RingLinerLubrication.mdot_up_scrape1",
                "reverse_flow": "OilTransport.mdot_loc_gap1",
