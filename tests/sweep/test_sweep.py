@@ -56,6 +56,15 @@ def test_grid_has_the_step_grid_and_the_points_near_alignment():
         arrangements.grid(0.0, 7.0)
 
 
+def test_the_units_no_stage_runs_are_named(sc):
+    """A scenario's third land and grooves are not in the sweep's stages: the sweep says
+    so rather than leave them out quietly; the default system is all in them."""
+    assert stages.left_out(sc) == []
+    seed004 = scenario.load(DEFAULT.parent / "seed004_gasoline_2000rpm_low.toml", "fmus")
+    assert sorted(stages.left_out(seed004)) == ["FirstGroove", "SecondGroove", "ThirdGroove",
+                                                "ThirdLand"]
+
+
 def test_gap_arrangement_changes_the_streak_scraping(serial, sc):
     _, res = serial
     rows = {r["key"]: r for r in res["rows"]}
