@@ -258,8 +258,8 @@ class Equilibrium:
     turn, twice over (:func:`settle_stages`); where the oil they hand each other (the
     cycle means of the outputs linking two settling units) does not repeat within ``tol``
     of itself the cycle after, or where it differs by more from what the unit it goes to
-    saw at its last settle (that unit is then not periodic under what it gets: the lands
-    ended 0.7 % short of passing on their supply), they all settle once more on it, up to
+    saw at its last settle (that unit is then periodic under other inputs than it gets,
+    and fills or drains over thousands of cycles unseen), they all settle once more on it, up to
     ``ROUNDS`` rounds (land 3 filled by 1.5 % a cycle after the second land, the third and
     groove 2 had settled twice each at the throttled seed 004 load).  The run then stops at the end
     of the first cycle after the last settle at which that oil repeats and the watched
@@ -354,8 +354,7 @@ class Equilibrium:
     def _stale(self, st) -> str:
         """Where the oil handed to a unit differs from what its last settle saw by more
         than tol of itself (or LOC_FLOOR): its settled state is then not periodic under
-        what it gets (a land stepped on 0.7 % short of passing on its supply).  The worst
-        such input, '' for none."""
+        what it gets.  The worst such input, '' for none."""
         now, worst = st.rows[-1], (0.0, "")
         for n, seen in self.seen.items():
             for k, was in seen.items():

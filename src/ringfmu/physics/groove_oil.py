@@ -232,9 +232,8 @@ def settle(g: Groove, st: GrooveState, drives, dts, tol: float, floor: float = 0
     plus ``floor`` [m^2/s per circumference] over the cycle.  Exact cycle maps,
     Anderson-mixed (:mod:`.anderson`).
 
-    The floor: groove 1 at the seed 004 full load gets 4e-14 kg a cycle (2 ug/h), and
-    after 5000 mixed cycles its oil still changed by 4 % of that, round-off of the 0.1 mg
-    it holds; what it then passes on is off by 0.1 ug/h."""
+    The floor: groove 1 at the seed 004 full load got some 4e-14 kg a cycle (2 ug/h),
+    and after 5000 mixed cycles its oil still changed by 4 % of that (0.1 ug/h)."""
     supplied = float(sum(sum(d.q_in) * dt for d, dt in zip(drives, dts)))
     below = floor * float(sum(dts))  # [m^2 per circumference] over the cycle
 

@@ -66,6 +66,8 @@ def left_out(sc) -> list[str]:
     """The scenario's units no stage runs (the third land and the grooves: their settles
     take minutes per arrangement; the crankshaft), in its order."""
     return [u for u in sc.units if u not in UNITS]
+
+
 G_PER_H = 3.6e6  # kg/s -> g/h
 
 
