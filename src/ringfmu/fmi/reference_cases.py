@@ -124,18 +124,20 @@ def _groove_flows(k: int):
     from ringfmu.physics import kinematics as k_
     from ringfmu.physics import orifice
 
+    from .slaves.groove_oil import FIRST, SECOND, THIRD
+
     cyl = _cylinder_pressure()[:721]
     theta = np.arange(0.0, 721.0)
     lagged = lambda lag: np.interp((theta - lag) % 720.0, theta, cyl["p_cyl"])  # noqa: E731
     p2, p3 = 0.55e5 + 0.055 * lagged(88.0), 1.1e5 + 0.01 * lagged(120.0)
     above, below = {1: (cyl["p_cyl"], p2), 2: (p2, p3), 3: (p3, np.full(721, 1.0e5))}[k]
-    T_above, T, T_below = {1: (520.0, 490.0, 460.0), 2: (460.0, 445.0, 430.0),
-                           3: (430.0, 430.0, 400.0)}[k]
-    height, width = {1: (2.5e-3, 3.4e-3), 2: (2.0e-3, 3.4e-3), 3: (3.0e-3, 2.4e-3)}[k]
+    # the unit's own defaults: groove width, ring height and width, the groove's oil
+    groove_width, _, height, width, _, T = {1: FIRST, 2: SECOND, 3: THIRD}[k].defaults
+    T_above, T_below = {1: (520.0, 460.0), 2: (460.0, 430.0), 3: (430.0, 400.0)}[k]
     geom = k_.CrankGeometry(0.0954, 0.1049, 0.173, 0.0006, 17.5)
     a_p = k_.piston_motion(geom, np.radians(theta), 2000 * np.pi / 30)[2]
     net = 7800.0 * height * width * a_p - (above - below) * width  # [N/m], + upward
-    c = 0.20e-3 if k == 1 else 0.30e-3
+    c = groove_width - height
     lift = c * 0.5 * (1.0 + np.tanh(net / (0.05 * np.abs(net).max())))
     circ = np.pi * 0.0954
     a_up, a_low = 0.7 * circ * (c - lift), 0.7 * circ * lift
