@@ -278,15 +278,14 @@ class Equilibrium:
                       and u.variables["settle"].type == "Boolean"]
         self.order = settle_stages([u.name for u in self.units], master.ex.links)
         self.stages = len(self.order)
-        # what the settling units hand each other (the lands' and grooves' oil): settled
-        # one after the other, the last one's change reaches the others only by stepping
+        # what the settling units hand each other (the lands' and grooves' oil), by the
+        # unit it goes to: settled one after the other, the last one's change reaches the
+        # others only by stepping; ``seen``: the cycle means of it each unit's last settle saw
         settling = {u.name for u in self.units}
-        self.handed = sorted({(s.name, o) for s, o, d, _ in master.ex.links
-                              if s.name in settling and d.name in settling and s is not d})
-        # each unit's share of it, and the cycle means of that share its last settle saw
         self.into = {n: sorted({(s.name, o) for s, o, d, _ in master.ex.links
                                 if d.name == n and s.name in settling and s is not d})
                      for n in settling}
+        self.handed = sorted({key for keys in self.into.values() for key in keys})
         self.seen: dict = {}
         self.rounds = 1
         # units driven by a recorded cycle, none feeding another (a sweep's oil transport):
