@@ -24,8 +24,8 @@ What moves it, per step, in this order:
 * the gas through a flank clearance drags the oil by seed 000 Eq. 15 (beta = t / H, held
   at BETA_MAX as on the lands): gas leaving the groove takes the clearance's oil onto
   the land (H = s plus the seated flank's residual gap, RESIDUAL_GAP) and the back's
-  into the clearance (H = W); gas coming in takes the clearance's oil into the back; backward Euler in the step (monotone, the layers stay
-  >= 0), mass exact;
+  into the clearance (H = W); gas coming in takes the clearance's oil into the back;
+  backward Euler in the step (monotone, the layers stay >= 0), mass exact;
 * drain holes in the root (the oil control ring's groove): the gas out through them drags
   the backs' layers along the root (Eq. 15, H = W) and out;
 * a groove whose oil fills its free volume (the groove's section less the ring's) pushes

@@ -100,9 +100,9 @@ def _interface(r: GrooveRole):
                   "oil by at most this share of the cycle's supply (or of the oil held)",
                   min=1e-12, max=0.5),
         # as the master's LOC_FLOOR: a change below it is all but nil beside any LOC
-        parameter("settle_floor", 1e-6 / 3.6e6, "kg/s", "... plus this rate over the cycle "
-                  "(a groove fed a few ug/h settles to within it)", display_unit="g/h",
-                  min=0.0, max=1e-6),
+        parameter("settle_floor", 1e-6 / 3.6e6, "kg/s", "A settle's change allowed beyond "
+                  "settle_tol, as a rate over the cycle (a groove fed a few ug/h settles to "
+                  "within it)", display_unit="g/h", min=0.0, max=1e-6),
     )
     gas = dict(min=-10.0, max=10.0)
     below = "the crankcase" if r.below == "crankcase" else f"land {k + 1}"
