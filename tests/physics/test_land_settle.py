@@ -62,6 +62,18 @@ def test_the_settled_land_holds_and_passes_what_brute_force_replay_gives(brute_f
     assert land_oil.balance(LAND, state) == pytest.approx(0.0, abs=1e-12 * state.supplied + 1e-24)
 
 
+def test_with_every_polishing_step_taken_back_the_plain_cycles_still_settle(brute_force, monkeypatch):
+    """A step taken back is followed by plain cycles, the stepped run itself: retried from
+    the same state at the shortest tau, it would repeat exactly (seed 004's second land
+    ran 800 cycles so)."""
+    monkeypatch.setattr(land_settle, "GROWTH", 0.0)  # every step counts as worse
+    reference, _ = brute_force
+    state, report = land_settle.settle(LAND, land_oil.initial_state(LAND, 0.0), _cycle_drives(), DT,
+                                       tol=1e-6, max_iterations=4000)
+    assert report.converged
+    assert land_oil.volume(LAND, state) == pytest.approx(land_oil.volume(LAND, reference), rel=5e-3)
+
+
 def test_the_cycle_average_is_one_exact_cycle_of_a_film_that_cannot_move_in_it():
     """Drives a thousandth as long: the film barely changes within the cycle, and the
     frozen-film average is the exact cycle's change to first order."""

@@ -16,7 +16,8 @@ jets follows each cycle.  The fixed point of the exact cycle map Phi (one cycle 
 2. Exact cycles, each pair followed by a Newton step on the exact map with the averaged
    Jacobian, ``h <- Phi(h) + delta, (J(Phi(h)) - I / tau) delta = -(Phi(h) - h)``, until
    the state repeats.  Cells by the gap jets, which a frozen film cannot represent,
-   relax within each cycle of Phi.
+   relax within each cycle of Phi.  A step that makes the next cycles' change worse is
+   taken back, and plain cycles (the stepped run itself) follow before a shorter one.
 
 The answer is a fixed point of the exact map, which conserves mass to round-off: the
 periodic state's rates (LOC, release) balance the supply as in a stepped run.  The oil
@@ -246,12 +247,15 @@ def settle(land, state, drives, dt, tol=1e-3, max_iterations=400):
         if imbalance <= tol and repeat <= tol or it == max_iterations:
             break
         if best is not None and size > GROWTH * best[1]:
-            state, size, R = best  # the step made it worse: back, and a shorter one
+            # the step made it worse: back, and plain cycles before a shorter step (a
+            # step retried from the same state at the shortest tau repeats exactly)
+            state, size, R = best
             tau = max(tau * SHRINK, 1.0)
-        else:
-            if best is not None:
-                tau = min(tau * GROW, TAU_MAX)
-            best = (state, size, R)
+            best = None
+            continue
+        if best is not None:
+            tau = min(tau * GROW, TAU_MAX)
+        best = (state, size, R)
         h = _step(model.jacobian(state.h), R, state.h, tau, scale)
         added = float(h.sum() - state.h.sum()) * area
         moved += added
