@@ -1,6 +1,6 @@
-"""The piston's tilt where the streak runs (issue 23): the groove flanks, and the rings
-seated on them, turn by tilt cos(phi_gap3), and a barrel of radius R turned by tau is
-the same barrel with its minimum R tau nearer its upper edge."""
+"""A ring's face turned by its twist (RingDynamics) and, where the streak runs, with the
+groove flanks by the piston's tilt, tilt cos(phi_gap3) (issue 23): a barrel of radius R
+turned by tau is the same barrel with its minimum R tau nearer its upper edge."""
 import math
 
 import numpy as np
@@ -48,12 +48,36 @@ def test_a_tilted_groove_moves_the_barrel_minimum_by_R_tau(fmu_dir, tmp_path):
                                rtol=1e-9, atol=0.0)
 
 
+def _both_tracks_run(fmu_dir, tmp_path, steps=360, **values):
+    host = Host(fmu_dir / "RingLinerLubrication.fmu", tmp_path).initialize(n_liner_nodes=300, **values)
+    out = []
+    for n in range(steps):
+        x, v = (float(q) for q in k.piston_motion(GEOM, OMEGA * (n + 1) * H, OMEGA)[:2])
+        host.set(x_p=x, v_p=v, F_radial1=400.0, F_radial2=300.0, F_radial3=900.0,
+                 **{name: val for name, val in values.items() if name.startswith("twist")})
+        host.fmu.doStep(n * H, H)
+        out.append(host.get("h_min1", "h_min2", "P_fric1", "mdot_down_scrape1", "mdot_to_land3",
+                            "h_min_streak1", "load_shift1"))
+    host.close()
+    return np.array(out)
+
+
+def test_a_twisted_ring_runs_as_the_barrel_with_its_minimum_moved(fmu_dir, tmp_path):
+    """twist{i} turns ring i's face on both tracks (load_shift then from the turned
+    minimum, as RingDynamics takes it)."""
+    twisted = _both_tracks_run(fmu_dir, tmp_path, twist1=TAU, twist2=-TAU)
+    moved = _both_tracks_run(fmu_dir, tmp_path, face_offset1=OFFSETS[0] - R * TAU,
+                             face_offset2=OFFSETS[1] + R * TAU)
+    np.testing.assert_allclose(twisted, moved, rtol=1e-12, atol=0.0)
+    assert not np.allclose(twisted[:, 0], _both_tracks_run(fmu_dir, tmp_path)[:, 0])
+
+
 def test_a_tilt_that_turns_the_minimum_off_the_face_is_refused(fmu_dir, tmp_path):
     host = Host(fmu_dir / "RingLinerLubrication.fmu", tmp_path).initialize(
         tracks="streak", n_liner_nodes=300, phi_gap3=0.0)
     host.set(tilt=0.01)
     with pytest.raises(Exception):
         host.fmu.doStep(0.0, H)
-    assert any("tilt = 0.01 rad turns ring 1's barrel minimum off its face" in m
+    assert any("twist1 = 0 rad and tilt = 0.01 rad turn ring 1's barrel minimum off its face" in m
                for m in host.errors()), host.errors()
     host.close()

@@ -93,3 +93,22 @@ def test_pretwist_sign_is_kept():
 def test_radial_load_is_tension_plus_net_back_pressure():
     L = ra.radial_load(RING, loads(p_above=80e5, p_below=10e5, p_behind=80e5))
     assert L == pytest.approx(2 * RING.tangential_force / RING.bore + RING.height * 35e5)
+
+
+def test_a_barrel_face_stiffens_the_twist_by_its_load_times_its_radius():
+    """The face load's lever shortens by R theta as the twist turns the barrel's minimum
+    up: theta = (K theta_0 + M) / (K + F_r R), M the moment at theta = 0 (seed 002 Eq. 7
+    with the gap the twist shapes).  R = 0 is the lever held where it was; the face's own
+    moment then balances where the twist brings the load under the centroid."""
+    lo = loads(p_above=60e5, p_below=5e5, p_behind=60e5)
+    barrel = ra.RingSection(**{**RING.__dict__, "face_radius": 0.18, "face_offset": 0.3e-3})
+    lever = ra.RingSection(**{**barrel.__dict__, "face_radius": 0.0})
+    K, F_r = RING.torsional_stiffness, ra.radial_load(RING, lo)
+    M = K * ra.twist(lever, lo, 0.0)[0]  # the moment at theta = 0, with the face's lever
+    theta, limited = ra.twist(barrel, lo, 0.0)
+    assert not limited and theta == pytest.approx(M / (K + F_r * 0.18), rel=1e-12)
+    assert abs(theta) < abs(M / K) / 5.0  # F_r R = 1.2e3 N m/m against K = 240
+    # the moment left at that twist is K theta: the lever's moment shrank by F_r R theta
+    assert M - F_r * 0.18 * theta == pytest.approx(K * theta, rel=1e-9)
+    assert ra.twist(barrel, loads(), 0.0)[0] == pytest.approx(
+        (RING.tension_load * 0.3e-3) / (K + RING.tension_load * 0.18), rel=1e-12)

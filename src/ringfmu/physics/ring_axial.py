@@ -75,8 +75,13 @@ class RingSection:
         Static twist theta_0 of the free ring in the groove [rad].
     face_offset : float
         Axial distance of the face load centre below the centroid [m]: the barrel
-        minimum; :class:`Loads` ``load_shift`` moves it to where film and asperities
-        press (seed 002 Eq. 7's x_Fh, x_WA).
+        minimum of the untwisted ring; :class:`Loads` ``load_shift`` moves it to where
+        film and asperities press (seed 002 Eq. 7's x_Fh, x_WA), from the twisted
+        barrel's minimum.
+    face_radius : float
+        Barrel radius R of the face [m] (0: none): a twist theta turns the barrel's
+        minimum, and with it the face load, R theta up (seed 002 §3.4: "the ring twist
+        has a strong influence on the shape of the gap").
     flank_viscosity : float
         Viscosity of the oil on the flanks [Pa s]; 0 turns the squeeze damping off.
     flank_roughness : float
@@ -97,6 +102,7 @@ class RingSection:
     tangential_force: float = 15.0
     pretwist: float = 0.0
     face_offset: float = 0.0
+    face_radius: float = 0.0  # barrel radius R: a twist theta moves the minimum R theta up
     flank_viscosity: float = 5e-3
     flank_roughness: float = 1e-6
     flank_oil: float = 3e-6
@@ -164,7 +170,12 @@ def radial_load(ring: RingSection, loads: Loads) -> float:
 
 
 def twist(ring: RingSection, loads: Loads, reaction: float):
-    """Twist angle [rad] and whether the groove limits it.
+    """Twist angle [rad] and whether the groove limits it: seed 002 Eq. 7, the moment
+    of the gas on the ring's sides, of the friction and of the face load, against K theta
+    (Eq. 8) beyond what the groove reaction's friction holds.  The face load's lever is
+    face_offset + load_shift - R theta (the twisted barrel's minimum), so the twist is
+    solved with the stiffness F_r R beside K: at full load F_r R / K reaches some 20, and
+    a lever lagged one step behind the twist would not settle.
 
     Parameters
     ----------
@@ -176,13 +187,23 @@ def twist(ring: RingSection, loads: Loads, reaction: float):
         Magnitude of the groove reaction of a seated ring, 0 when free [N/m].
     """
     w, h = ring.width, ring.height
-    moment = ((loads.p_above - loads.p_behind) * w * w / 12.0
-              - (loads.p_below - loads.p_behind) * w * w / 12.0
-              - (loads.p_above - loads.p_below) * h * h / 12.0
-              + loads.friction * w / 2.0
-              + radial_load(ring, loads) * (ring.face_offset + loads.load_shift))
-    excess = math.copysign(max(abs(moment) - abs(reaction) * w / 2.0, 0.0), moment)
-    theta = ring.pretwist + excess / ring.torsional_stiffness
+    F_r = radial_load(ring, loads)
+    # the moment at theta = 0; the face load's lever shortens by R theta as the twist turns
+    # the barrel's minimum up (seed 002: "the ring twist has a strong influence on the shape
+    # of the gap"), a stiffness F_r R beside K, taken implicitly (F_r R / K reaches 20)
+    A = ((loads.p_above - loads.p_behind) * w * w / 12.0
+         - (loads.p_below - loads.p_behind) * w * w / 12.0
+         - (loads.p_above - loads.p_below) * h * h / 12.0
+         + loads.friction * w / 2.0
+         + F_r * (ring.face_offset + loads.load_shift))
+    B = max(F_r, 0.0) * ring.face_radius
+    K, r, pre = ring.torsional_stiffness, abs(reaction) * w / 2.0, ring.pretwist
+    if abs(A - B * pre) <= r:
+        theta = pre
+    elif A - B * pre > r:
+        theta = (K * pre + A - r) / (K + B)
+    else:
+        theta = (K * pre + A + r) / (K + B)
     limit = ring.clearance / w
     if abs(theta) > limit:
         return math.copysign(limit, theta), True

@@ -56,6 +56,7 @@ def ring_dynamics(d: Description) -> dict:
                   f"pretwist{i}": ring["pretwist"], f"phi_gap{i}": d["gaps"][f"ring{i}"],
                   # the film's load acts near the barrel minimum (symmetric parabolic face)
                   f"load_offset{i}": ring.get("face_offset", 0.0),
+                  **({f"face_radius{i}": ring["face_radius"]} if i < 3 else {}),
                   f"free_gap{i}": ring["free_gap"] or 0.0})
         if ring["tangential_force"] is not None:
             p[f"tangential_force{i}"] = ring["tangential_force"]

@@ -22,6 +22,7 @@ CONNECTIONS = (
     ("CrankKinematics", "x_p", "RingLinerLubrication", "x_p"),
     ("CrankKinematics", "v_p", "RingLinerLubrication", "v_p"),
     *((("RingDynamics", f"F_radial{i}", "RingLinerLubrication", f"F_radial{i}") for i in (1, 2, 3))),
+    *((("RingDynamics", f"twist{i}", "RingLinerLubrication", f"twist{i}") for i in (1, 2))),
     *((("GasNetwork", f"p_{side}{i}", "RingLinerLubrication", f"p_{side}{i}")
        for i in (1, 2, 3) for side in ("above", "below"))),
     *((("RingDynamics", f"{q}_ocr{i}", "RingLinerLubrication", f"{q}_ocr{i}") for i in (1, 2)

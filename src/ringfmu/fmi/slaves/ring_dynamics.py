@@ -70,6 +70,9 @@ def _ring_params():
                       display_unit="deg", min=-0.1, max=0.1),
             parameter(f"load_offset{i}", e, "m", f"Face load centre of ring {i} below its centroid",
                       display_unit="mm", min=-0.01, max=0.01),
+            *((parameter(f"face_radius{i}", 0.18, "m", f"Barrel radius of ring {i}'s face: a twist "
+                         f"turns its minimum, and the face load, R theta up", display_unit="mm",
+                         min=1e-3, max=100.0),) if i < 3 else ()),
             parameter(f"phi_gap{i}", _GAPS_DEG[i - 1], "deg", f"Gap position of ring {i} from "
                       f"the thrust side", min=0.0, max=360.0),
         ]
@@ -104,7 +107,7 @@ def _io():
                        f"crankcase", min=-1e5, max=1e5)]
         if i < 3:
             ins.append(input_(f"load_shift{i}", 0.0, "m", f"Where the face load of ring {i} acts, "
-                              f"from load_offset{i} (its barrel minimum), + toward the crankcase "
+                              f"from its barrel minimum (load_offset{i}, turned R twist up), + toward the crankcase "
                               f"(RingLinerLubrication; 0: at the minimum)", display_unit="mm",
                               min=-0.01, max=0.01))
         loads = pres + ("a_p", f"F_fric{i}") + ((f"load_shift{i}",) if i < 3 else ())
@@ -214,6 +217,7 @@ class RingDynamics(RingSlave):
             bore=self.bore, height=h, width=w, clearance=getattr(self, f"groove_width{i}") - h,
             density=getattr(self, f"density{i}"), youngs_modulus=E, tangential_force=ft,
             pretwist=getattr(self, f"pretwist{i}"), face_offset=getattr(self, f"load_offset{i}"),
+            face_radius=getattr(self, f"face_radius{i}", 0.0),
             flank_viscosity=self.flank_viscosity, flank_roughness=self.flank_roughness,
             flank_oil=self.flank_oil, flank_wetted=self.flank_wetted)
 

@@ -87,6 +87,9 @@ def _params():
 
 def _io():
     ins = [input_("x_p", 0.0, "m", "Piston position below TDC", display_unit="mm", min=0.0, max=5.0),
+           *(input_(f"twist{i}", 0.0, "rad", f"Twist of ring {i}, + inner edge up (RingDynamics): "
+                    f"turns its barrel's minimum R twist up", display_unit="deg", min=-0.1, max=0.1)
+             for i in (1, 2)),
            input_("tilt", 0.0, "rad", "Piston tilt about its pin, + turns the crown toward the "
                   "thrust side (PistonSecondaryMotion): where the streak runs the groove flanks, "
                   "and the rings seated on them, turn by tilt cos(phi_gap3)", display_unit="deg",
@@ -121,7 +124,8 @@ def _io():
         outs += [output(f"h_min_streak{i}", "m", f"Minimum film of ring {i} on the streak",
                         display_unit="um"),
                  output(f"load_shift{i}", "m", f"Where film and asperities press on ring {i}'s "
-                        f"face (base track), from its barrel minimum, + toward the crankcase "
+                        f"face (base track), from its barrel minimum as twist{i} turns it, + toward "
+                        f"the crankcase "
                         f"(the lever of the face load in the twist, seed 002 Eq. 7)",
                         display_unit="mm")]
     outs += [
@@ -222,8 +226,10 @@ class RingLinerLubrication(RingSlave):
         # a film under the face over the streak's width pushes it off by flex * W * width
         streak_stiffness = tuple(1.0 / (f * self.streak_width) if f > 0.0 else math.inf
                                  for f in (self.flex_ocr1, self.flex_ocr2, 0.0))
+        base = self._turned(0.0) or self.rings
+        self._base = base
         try:
-            film, results = liner_oil.step(self.liner, self.rings, self.film, self.surfaces, self.oil,
+            film, results = liner_oil.step(self.liner, base, self.film, self.surfaces, self.oil,
                                            self._x, self.x_p, h, loads, trio("p_above"),
                                            trio("p_below"), streak_loads, streak_clear,
                                            self._tracks, streak_open, streak_stiffness,
@@ -246,23 +252,29 @@ class RingLinerLubrication(RingSlave):
                                       acc[1] if moving_up else 0.0, 0.0 if moving_up else acc[1]])
 
     def _tilted_at_streak(self):
-        """The rings' faces where the streak runs, turned with the groove flanks by the
-        piston's tilt there, tau = tilt cos(phi_gap3) (+ toward the thrust side's crown:
-        on the thrust side the face's upper edge comes closer to the liner): a barrel of
-        radius R turned by tau has its minimum R tau nearer its upper edge.  None without
-        a tilt."""
-        tau = self.tilt * math.cos(math.radians(self.phi_gap3))
-        if tau == 0.0:
+        """The rings' faces where the streak runs, turned by their twist and with the groove
+        flanks by the piston's tilt there, tau = tilt cos(phi_gap3) (+ toward the thrust
+        side's crown: on the thrust side the face's upper edge comes closer to the liner).
+        None when nothing turns them."""
+        return self._turned(self.tilt * math.cos(math.radians(self.phi_gap3)))
+
+    def _turned(self, tau):
+        """The rings with their faces turned by twist{i} + tau [rad] (+ inner edge up: the
+        face's upper edge comes closer to the liner): a barrel of radius R turned by an
+        angle has its minimum R times it nearer its upper edge (seed 002 §3.4: the twist
+        shapes the gap).  None when nothing turns them."""
+        if tau == 0.0 and self.twist1 == 0.0 and self.twist2 == 0.0:
             return None
         out = list(self.rings)
         for i in (1, 2):
             face = self.rings[i - 1].lands[0]
-            offset = face.offset - getattr(self, f"face_radius{i}") * tau
+            offset = face.offset - getattr(self, f"face_radius{i}") * (tau + getattr(self, f"twist{i}"))
             if abs(offset) >= 0.5 * face.width:
-                raise FmiError(f"tilt = {self.tilt:g} rad turns ring {i}'s barrel minimum off its face "
-                               f"at the streak (offset {offset:g} m, face_width{i} / 2 = "
-                               f"{0.5 * face.width:g} m): valid |tilt cos(phi_gap3)| < "
-                               f"{(0.5 * face.width - abs(face.offset)) / getattr(self, f'face_radius{i}'):g} rad")
+                raise FmiError(f"twist{i} = {getattr(self, f'twist{i}'):g} rad and tilt = {self.tilt:g} rad "
+                               f"turn ring {i}'s barrel minimum off its face (offset {offset:g} m, "
+                               f"face_width{i} / 2 = {0.5 * face.width:g} m): its edge would carry "
+                               f"the load, which the barrel face does not describe; valid |twist{i} + "
+                               f"tilt cos(phi_gap3)| < {(0.5 * face.width - abs(face.offset)) / getattr(self, f'face_radius{i}'):g} rad")
             out[i - 1] = dataclasses.replace(self.rings[i - 1], lands=(dataclasses.replace(face, offset=offset),))
         return tuple(out)
 
@@ -295,7 +307,9 @@ class RingLinerLubrication(RingSlave):
             c = self._contact(1, i)
             setattr(self, f"h_min_streak{i}", float(c.h0) if c else 0.0)
             c = self._contact(0, i)
-            setattr(self, f"load_shift{i}", float(c.centre - self.rings[i - 1].lands[0].offset) if c else 0.0)
+            # from the turned barrel's minimum (RingDynamics turns the lever by R twist itself)
+            faces = getattr(self, "_base", self.rings)
+            setattr(self, f"load_shift{i}", float(c.centre - faces[i - 1].lands[0].offset) if c else 0.0)
         (self.mdot_up_scrape1, self.mdot_down_scrape1, self.mdot_up_scrape2,
          self.mdot_down_scrape2) = (float(r) for r in self._rates)
         self.mdot_to_land2, self.mdot_to_land2_streak = self._to_land2, self._to_land2_streak
