@@ -328,13 +328,13 @@ def piston_physics_run():
     from ringfmu.physics import piston_motion as pm
 
     s = initialized("PistonSecondaryMotion")
-    st = [pm.State(), 0.0]
+    st = [pm.State()]
 
     def run(n):
         for i in range(n):
             x, v, a, b = k.piston_motion(GEOM, math.radians(theta(i)), OMEGA)
             loads = pm.Loads(TABLE.state(theta(i))[0], s.p_case, float(a), float(v), float(b))
-            st[0], _, st[1], _ = pm.advance(s._skirt, st[0], loads, H, st[1], s.dt_max)
+            st[0] = pm.advance(s._skirt, st[0], loads, H, s.dt_max)[0]
     return run
 
 

@@ -55,10 +55,10 @@ def test_a_free_piston_accelerates_as_its_mass_matrix_says():
     skirt = pm.Skirt(p)
     beta_rod = -0.05
     loads = pm.Loads(p_cyl=30e5, p_case=1e5, a_p=0.0, v_p=0.0, beta_rod=beta_rod)
-    f = pm.external(p, loads, 0.0)
+    f = pm.external(p, loads, (0.0, 0.0))
     s, T = pm.State(), 2e-3
     for _ in range(100):
-        s, _, _, _ = pm.advance(skirt, s, loads, T / 100, 0.0, T / 100)
+        s, _, _, _ = pm.advance(skirt, s, loads, T / 100, T / 100)
     acc = np.linalg.solve(p.mass_matrix, f)
     assert s.e == pytest.approx(0.5 * acc[0] * T**2, rel=0.02)
     assert s.beta == pytest.approx(0.5 * acc[1] * T**2, rel=0.02)
@@ -67,7 +67,7 @@ def test_a_free_piston_accelerates_as_its_mass_matrix_says():
 def _cycle(piston, mirror=1.0, cycles=1.5, step_deg=1.0):
     """(theta, e, beta, thrust pad load, anti-thrust pad load) over the cycles; ``mirror``
     -1 turns the rod and the offsets to the other side."""
-    skirt, s, F_ax = pm.Skirt(piston), pm.State(), 0.0
+    skirt, s = pm.Skirt(piston), pm.State()
     h = math.radians(step_deg) / OMEGA
     rows = []
     for k in range(int(cycles * 720 / step_deg)):
@@ -75,7 +75,7 @@ def _cycle(piston, mirror=1.0, cycles=1.5, step_deg=1.0):
         _, v, a, beta = kinematics.piston_motion(GEOM, math.radians(th % 720), OMEGA)
         p_cyl = 1e5 + 140e5 * math.exp(-(((th % 720) - 365.0) / 25.0) ** 2)
         loads = pm.Loads(p_cyl, 1e5, float(a), float(v), mirror * float(beta))
-        s, out, F_ax, _ = pm.advance(skirt, s, loads, h, F_ax, h)
+        s, out, _, _ = pm.advance(skirt, s, loads, h, h)
         rows.append((th, s.e, s.beta, -out[1][0], out[-1][0]))
     return np.array(rows)
 
@@ -107,8 +107,8 @@ def test_a_standing_piston_rests_where_the_skirt_balances_rod_and_gas():
     loads = pm.Loads(p_cyl=40e5, p_case=1e5, a_p=0.0, v_p=0.0, beta_rod=-0.1)
     skirt, s = pm.Skirt(p), pm.State()
     for _ in range(400):
-        s, out, _, _ = pm.advance(skirt, s, loads, 1e-3, 0.0, 1e-4)
-    f = pm.external(p, loads, 0.0)
+        s, out, _, _ = pm.advance(skirt, s, loads, 1e-3, 1e-4)
+    f = pm.external(p, loads, (0.0, 0.0))
     F_rod = f[0]
     F_pads = out[1][0] + out[-1][0]
     M_pads = out[1][1] + out[-1][1]
@@ -116,6 +116,25 @@ def test_a_standing_piston_rests_where_the_skirt_balances_rod_and_gas():
     assert F_pads == pytest.approx(-f[0], rel=1e-3)
     assert M_pads == pytest.approx(-f[1], rel=1e-3, abs=1e-3 * abs(F_rod) * p.skirt_top)
     assert abs(s.e_dot) < 1e-6
+
+
+def test_a_sliding_piston_rests_where_the_skirt_also_balances_its_friction_moment():
+    """Steady sliding at 5 m/s down the bore, constant loads: the pads' lateral moment
+    balances the gas force's moment about the pin and that of the skirt's axial friction,
+    which acts a bore radius off the axis (M_f), to 1e-3; M_f is about 1 % of it."""
+    p = PISTON
+    loads = pm.Loads(p_cyl=40e5, p_case=1e5, a_p=0.0, v_p=5.0, beta_rod=-0.1)
+    skirt, s = pm.Skirt(p), pm.State()
+    for _ in range(400):
+        s, out, skirt_axial, _ = pm.advance(skirt, s, loads, 1e-3, 1e-4)
+    f = pm.external(p, loads, skirt_axial)
+    M_pads = out[1][1] + out[-1][1]
+    M_f = skirt_axial[1]
+    # the liner drags the skirt up; on the loaded thrust side that turns the crown away
+    assert skirt_axial[0] > 0.0 and M_f < 0.0
+    assert abs(M_f) > 5e-3 * abs(M_pads)  # five times the tolerance below
+    assert M_pads == pytest.approx(-f[1], rel=1e-3)
+    assert out[1][0] + out[-1][0] == pytest.approx(-f[0], rel=1e-3)
 
 
 def test_a_film_without_asperities_drains_under_a_standing_load_and_is_refused():
@@ -127,5 +146,5 @@ def test_a_film_without_asperities_drains_under_a_standing_load_and_is_refused()
     skirt, s = pm.Skirt(p), pm.State()
     with pytest.raises(RuntimeError, match="reaches through the liner"):
         for _ in range(2000):
-            s, out, _, _ = pm.advance(skirt, s, loads, 1e-4, 0.0, 1e-4)
+            s, out, _, _ = pm.advance(skirt, s, loads, 1e-4, 1e-4)
     assert pm.least_film(out) > 0.0  # the last accepted state still has a film

@@ -15,13 +15,16 @@ c_y above it, inertia I about its CG; small tilt, the primary acceleration a_p o
 CrankKinematics, + toward the crankcase):
 
     (m_p + m_pin) e''  + m_p c_y beta''               = F_rod + F_skirt
-    m_p c_y e''  + (I + m_p (c_x^2 + c_y^2)) beta''  = -d F_gas - m_p c_x a_p + M_skirt
+    m_p c_y e''  + (I + m_p (c_x^2 + c_y^2)) beta''  = -d F_gas - m_p c_x a_p + M_skirt + M_f
 
 with the rod's side force on the pin F_rod = -C sin(beta_rod) (CrankKinematics' rod
 angle beta_rod; C, the rod's compression, from the axial balance
 C cos(beta_rod) = F_gas + F_rings - F_skirt,y - (m_p + m_pin) a_p, where F_gas =
 (p_cyl - p_case) A acts along the bore axis and F_rings is the rings' friction, handed to
-the piston by their grooves).  The rod is massless (its small end can be put into m_pin).
+the piston by their grooves; their moment about the pin cancels around the groove).
+M_f is the moment of the skirt's axial friction F_skirt,y about the pin: it acts at the
+skirt's surface, a bore radius off the axis (Zhu et al. 1992's friction moment), taken,
+as F_skirt,y, from the sub-step before.  The rod is massless (its small end can be put into m_pin).
 
 The skirt: two pads of half-angle ``skirt_arc`` about the thrust and anti-thrust lines,
 from ``skirt_bottom`` to ``skirt_top`` (heights above the pin), a barrel profile that
@@ -135,15 +138,25 @@ class Skirt:
         return self.out
 
 
-def external(piston: Piston, loads: Loads, F_axial_skirt: float) -> np.ndarray:
-    """Generalised forces of gas, rod and inertia on (e, beta): the first is the rod's side
-    force on the pin [N] (+ toward thrust), the second the moment about the pin [N m]."""
+def external(piston: Piston, loads: Loads, skirt_axial: tuple[float, float]) -> np.ndarray:
+    """Generalised forces of gas, rod, inertia and the skirt's axial friction on (e, beta):
+    the first is the rod's side force on the pin [N] (+ toward thrust), the second the
+    moment about the pin [N m].  ``skirt_axial`` is the skirt's axial force on the piston
+    [N] (+ up) and its moment about the pin [N m]: it acts at the skirt's surface, R off
+    the axis (Zhu et al. 1992 Eq. 4's friction moment), taken from the sub-step before."""
+    F_axial_skirt, M_axial_skirt = skirt_axial
     F_gas = (loads.p_cyl - loads.p_case) * piston.area
     m = piston.m_piston + piston.m_pin
     C_axial = F_gas + loads.F_rings - F_axial_skirt - m * loads.a_p
     F_rod = -C_axial * math.tan(loads.beta_rod)
-    M = -piston.pin_offset * F_gas - piston.m_piston * piston.cg_offset * loads.a_p
+    M = (-piston.pin_offset * F_gas - piston.m_piston * piston.cg_offset * loads.a_p
+         + M_axial_skirt)
     return np.array([F_rod, M])
+
+
+def axial(out) -> tuple[float, float]:
+    """The pads' axial friction force on the piston [N] (+ up) and its moment about the pin."""
+    return sum(o[10] for o in out.values()), sum(o[14] for o in out.values())
 
 
 def _skirt_terms(out) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -162,13 +175,13 @@ def _pads_at(skirt: Skirt, s: State, e_dot: float, beta_dot: float, U: float) ->
     return {k: o.copy() for k, o in skirt.evaluate(s, e_dot, beta_dot, U).items()}
 
 
-def substep(skirt: Skirt, s: State, loads: Loads, dt: float, F_axial: float,
+def substep(skirt: Skirt, s: State, loads: Loads, dt: float, skirt_axial: tuple[float, float],
             at_s: dict) -> tuple[State, dict]:
     """One linearly implicit Euler step of length dt [s] from s, whose pads at its own
     velocities are ``at_s``; returns the new state and the pads' results at it."""
     piston = skirt.piston
     Mm = piston.mass_matrix
-    f_ext = external(piston, loads, F_axial)
+    f_ext = external(piston, loads, skirt_axial)
     v = np.array([s.e_dot, s.beta_dot])
     out = at_s
     for k in range(2):  # the cavitated region at the new velocities
@@ -186,18 +199,18 @@ def least_film(out) -> float:
     return min(o[11] for o in out.values())
 
 
-def advance(skirt: Skirt, s: State, loads: Loads, h: float, F_axial: float, dt_max: float,
-            max_substeps: int = 4096) -> tuple[State, dict, float, int]:
+def advance(skirt: Skirt, s: State, loads: Loads, h: float, dt_max: float,
+            max_substeps: int = 4096) -> tuple[State, dict, tuple[float, float], int]:
     """Advance the state over h [s] in sub-steps of at most dt_max, halved where the least
-    film would change by more than a third of itself.  Returns (state, pads, axial skirt
-    force at the end [N], sub-steps taken); RuntimeError past ``max_substeps`` and where
+    film would change by more than a third of itself.  Returns (state, pads, the skirt's
+    axial friction and its moment at the end (:func:`axial`), sub-steps taken); RuntimeError past ``max_substeps`` and where
     the skirt would reach through the liner (no film is left to model there)."""
     t, n, dt = 0.0, 0, min(dt_max, h)
     out = _pads_at(skirt, s, s.e_dot, s.beta_dot, loads.v_p)
-    h0 = least_film(out)
+    h0, skirt_axial = least_film(out), axial(out)
     while t < h * (1.0 - 1e-12):
         dt = min(dt, h - t)
-        new, out_new = substep(skirt, s, loads, dt, F_axial, out)
+        new, out_new = substep(skirt, s, loads, dt, skirt_axial, out)
         h1 = least_film(out_new)
         if abs(h1 - h0) > max(h0, piston_floor(skirt)) / 3.0 and dt > h * 1e-6:
             dt *= 0.5
@@ -206,14 +219,14 @@ def advance(skirt: Skirt, s: State, loads: Loads, h: float, F_axial: float, dt_m
             raise RuntimeError(f"the skirt reaches through the liner (least film {h1:.3g} m): "
                                f"the side force exceeds what the skirt's film and asperities carry")
         s, out, h0 = new, out_new, h1
-        F_axial = sum(o[10] for o in out.values())
+        skirt_axial = axial(out)
         t += dt
         n += 1
         if n > max_substeps:
             raise RuntimeError(f"the piston's secondary motion took more than {max_substeps} "
                                f"sub-steps in a step of {h:g} s (least film {h1:.3g} m)")
         dt = min(dt_max, 2.0 * dt)
-    return s, out, F_axial, n
+    return s, out, skirt_axial, n
 
 
 def piston_floor(skirt: Skirt) -> float:

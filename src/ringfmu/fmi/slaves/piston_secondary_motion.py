@@ -129,7 +129,6 @@ class PistonSecondaryMotion(RingSlave):
             zeta=self.zeta_skirt, n_axial=int(self.n_axial), n_arc=int(self.n_arc))
         self._skirt = pm.Skirt(piston)
         self._motion = (0.0, 0.0, 0.0, 0.0)
-        self._F_axial = 0.0
         self._pads = {1: [0.0] * 16, -1: [0.0] * 16}
         self._F_rod = 0.0
 
@@ -137,15 +136,14 @@ class PistonSecondaryMotion(RingSlave):
         rings = sum((self.F_fric1, self.F_fric2, self.F_fric3)) * math.pi * self.bore
         loads = pm.Loads(self.p_cyl, self.p_case, self.a_p, self.v_p, self.beta_rod, rings)
         try:
-            s, pads, F_axial, _ = pm.advance(self._skirt, pm.State(*self._motion), loads, h,
-                                             self._F_axial, self.dt_max)
+            s, pads, skirt_axial, _ = pm.advance(self._skirt, pm.State(*self._motion), loads, h,
+                                                 self.dt_max)
         except RuntimeError as err:
             raise FmiError(f"step at t = {t:g} s with p_cyl = {self.p_cyl:g} Pa, beta_rod = "
                            f"{self.beta_rod:g} rad, a_p = {self.a_p:g} m/s2: {err}") from err
         self._motion = (s.e, s.beta, s.e_dot, s.beta_dot)
-        self._F_axial = F_axial
         self._pads = {k: [float(x) for x in v] for k, v in pads.items()}
-        self._F_rod = float(pm.external(self._skirt.piston, loads, F_axial)[0])
+        self._F_rod = float(pm.external(self._skirt.piston, loads, skirt_axial)[0])
 
     def compute_outputs(self):
         e, beta = self._motion[:2]
@@ -161,5 +159,6 @@ class PistonSecondaryMotion(RingSlave):
         self.h_min_thrust, self.h_min_anti = thrust[11], anti[11]
         # the liner drags the skirt along U = v_p (+ up the piston): + toward the crankcase
         # is minus that
-        self.F_fric_skirt = -self._F_axial
-        self.P_fric_skirt = self._F_axial * self.v_p
+        F_axial = pm.axial(self._pads)[0]
+        self.F_fric_skirt = -F_axial
+        self.P_fric_skirt = F_axial * self.v_p
