@@ -81,3 +81,35 @@ def test_a_tilt_that_turns_the_minimum_off_the_face_is_refused(fmu_dir, tmp_path
     assert any("twist1 = 0 rad and tilt = 0.01 rad turn ring 1's barrel minimum off its face" in m
                for m in host.errors()), host.errors()
     host.close()
+
+
+def _sides_run(fmu_dir, tmp_path, **values):
+    """The base track over the first downstroke from TDC: (h_min, F_fric) of rings 1 and 2
+    on the base track, at the thrust side and at the anti-thrust side."""
+    host = Host(fmu_dir / "RingLinerLubrication.fmu", tmp_path).initialize(
+        tracks="base", n_liner_nodes=300, **values)
+    out = []
+    for n in range(179):
+        x, v = (float(q) for q in k.piston_motion(GEOM, OMEGA * (n + 1) * H, OMEGA)[:2])
+        host.set(x_p=x, v_p=v, F_radial1=400.0, F_radial2=300.0, F_radial3=900.0)
+        host.fmu.doStep(n * H, H)
+        out.append(host.get(*(f"{q}{side}{i}" for i in (1, 2) for side in ("", "_thrust", "_anti")
+                              for q in ("h_min", "F_fric"))))
+    host.close()
+    return np.array(out).reshape(-1, 2, 3, 2)  # step, ring, (base, thrust, anti), (h_min, F_fric)
+
+
+def test_the_thrust_and_anti_thrust_sides_turn_with_the_tilt_and_leave_the_oil_alone(
+        fmu_dir, tmp_path):
+    """The thrust side's face turns by +tilt, the anti-thrust side's by -tilt (cos 0, cos
+    180; the identity with a turned face is physics.liner_oil's test): the sides swap
+    exactly with the tilt's sign, they differ, and the base track's oil does not see
+    them; untilted, all three agree."""
+    tilted, mirrored = _sides_run(fmu_dir, tmp_path, tilt=TAU), _sides_run(fmu_dir, tmp_path, tilt=-TAU)
+    np.testing.assert_array_equal(tilted[:, :, 1], mirrored[:, :, 2])
+    np.testing.assert_array_equal(tilted[:, :, 2], mirrored[:, :, 1])
+    assert not np.allclose(tilted[:, 0, 1, 0], tilted[:, 0, 2, 0])
+    level = _sides_run(fmu_dir, tmp_path)
+    np.testing.assert_array_equal(level[:, :, 1], level[:, :, 0])
+    np.testing.assert_array_equal(level[:, :, 2], level[:, :, 0])
+    np.testing.assert_array_equal(tilted[:, :, 0], level[:, :, 0])

@@ -1,5 +1,6 @@
 """Liner oil film passed over by the rings: mass conservation and where scraped oil goes."""
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -149,3 +150,42 @@ def test_the_oil_ring_gap_going_down_its_streak_takes_none_of_it():
         if prev is not None and state.direction[0] > 0:  # moving down
             assert now == prev
         prev = now
+
+
+def test_a_probe_face_runs_as_the_ring_would_with_that_face_on_the_same_oil():
+    """A probe (the thrust side of a tilted piston) is the leading land's contact with its
+    face, on the base track's film, load, pressures and carried oil: at every step of a
+    cycle it equals the contact of one step from the same state with the rings' faces so
+    (its own squeeze memory in the ring's place), to the last bit; the base track's film
+    does not see it."""
+    R, tau = 0.18, 1e-3
+    moved = tuple(lo.RingFaces(r.z, (replace(r.lands[0], offset=r.lands[0].offset - R * tau),))
+                  if i < 2 else r for i, r in enumerate(RINGS))
+    state = plain = lo.initial_state(LINER, 3e-6)
+    x_old = k.piston_motion(GEOM, 0.0, OMEGA)[0]
+    dt = math.radians(2.0) / OMEGA
+    compared = 0
+    for n in range(1, 361):
+        th = n * 2.0
+        x = k.piston_motion(GEOM, math.radians(th), OMEGA)[0]
+        p = 1e5 + 100e5 * math.exp(-(((th % 720) - 365) / 25) ** 2)
+        args = (x_old, x, dt, np.array([300 + 2.5e-3 * p, 300.0, 600.0]), np.array([p, 1e5, 1e5]),
+                np.full(3, 1e5), np.zeros(3), np.zeros(3))
+        memory = {key: v for key, v in state.last_h0.items() if len(key) == 3 or key[3] != "probe"}
+        for i in (0, 1):
+            memory.pop((0, i, 0), None)
+            if (0, i, 0, "probe", 0) in state.last_h0:
+                memory[(0, i, 0)] = state.last_h0[(0, i, 0, "probe", 0)]
+        _, as_moved = lo.step(LINER, moved, replace(state, last_h0=memory), rl.Surfaces(),
+                              oil.sae_10w40(), *args, tracks=(0,))
+        state, res = lo.step(LINER, RINGS, state, rl.Surfaces(), oil.sae_10w40(), *args, tracks=(0,),
+                             probe_rings=(moved,))
+        plain, _ = lo.step(LINER, RINGS, plain, rl.Surfaces(), oil.sae_10w40(), *args, tracks=(0,))
+        for i in (0, 1):
+            if res[0][i].contacts:
+                probe, ring = res[0][i].probes[0], as_moved[0][i].contacts[0]
+                assert (probe.h0, probe.friction, probe.W_a) == (ring.h0, ring.friction, ring.W_a)
+                compared += probe.h0 != res[0][i].contacts[0].h0
+        x_old = x
+    assert compared > 300  # the turned face rides on another film nearly everywhere
+    np.testing.assert_array_equal(state.h, plain.h)

@@ -210,17 +210,19 @@ def _lay(liner: Liner, h: np.ndarray, nodes: slice, frac, z0: float, z1: float, 
 
 @dataclass
 class RingResult:
-    """Per ring and track: contact of the leading land, film left [m], accumulation rate [m^2/s]."""
+    """Per ring and track: contact of the leading land, film left [m], accumulation rate
+    [m^2/s], and the leading land's contact with each of ``step``'s probe faces."""
 
     contacts: list
     h_left: float
     accumulation: float
+    probes: tuple = ()
 
 
 def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
          oil: oil_props.Oil, x_old: float, x_new: float, dt: float, loads, p_above, p_below,
          streak_loads, streak_clearance, tracks=(0, 1), streak_open=(0.0, 0.0, 0.0),
-         streak_stiffness=(math.inf,) * 3, U_down=None, streak_rings=None):
+         streak_stiffness=(math.inf,) * 3, U_down=None, streak_rings=None, probe_rings=()):
     """Advance the liner film over one step in which the piston moves x_old -> x_new.
 
     Parameters
@@ -255,6 +257,12 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
         from their faces all round (the piston's tilt turns the groove flanks, and the
         rings seated on them, by tilt cos(phi): the barrel minimum moves); default
         ``rings``.
+    probe_rings : sequence of (sequence of 3 RingFaces)
+        Faces of the compression rings as they meet the liner elsewhere around the bore
+        (the thrust and anti-thrust sides of a tilted piston): each is run over the base
+        track's film with the base track's load, pressures and inlet, and its contact
+        reported (``RingResult.probes``), the film it would leave not laid: the base
+        track stands for the ring all round, where the turns average out.
     tracks : tuple of int
         The tracks to advance (indices into TRACKS).  The tracks share nothing (each has
         its own film, carried oil and releases), so advancing them separately gives what
@@ -298,7 +306,7 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
             mu = float(oil_props.viscosity(oil, liner.temperature(rings[i].z + x_new)))
             # the oil met over the sweep, the film the inlet meets (not finer than a node)
             h_in = (available - met) / L + _inlet_film(liner, h[t], z0, z1, met, splits[t])
-            contacts = []
+            contacts, probes = [], ()
             streak_gap = t == 1 and i == 2  # the oil ring gap lays the streak itself
             open_ = streak_open[i] if t == 1 else 0.0
             faces = streak_rings[i] if t == 1 and streak_rings is not None else rings[i]
@@ -311,11 +319,12 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
                                   clearance, last_h0.get((t, i, j)), dt, oil.alpha0,
                                   streak_stiffness[i] if t == 1 else math.inf,
                                   loads[i] / len(rings[i].lands), last_h0, (t, i, j, "ref"))
-                if load > 0.0 and clearance == 0.0 and c.W_h == 0.0 and c.W_a == 0.0:
-                    last_h0.pop((t, i, j), None)  # lifted off: it lands again without squeeze memory
-                else:
-                    last_h0[(t, i, j)] = c.h0
+                _remember(last_h0, (t, i, j), c, load, clearance)
                 contacts.append(c)
+                if t == 0 and j == 0 and i < 2 and probe_rings:
+                    probes = tuple(_probe(faces_k[i].lands[0], load, U_down, mu, p_above[i],
+                                          p_below[i], h_in, surfaces, last_h0, (t, i, j, "probe", k),
+                                          dt, oil.alpha0) for k, faces_k in enumerate(probe_rings))
                 # never more than it has, and never less than nothing: a gas pressure
                 # across a face held off the liner can drive more oil back under it than
                 # the sliding brings (film.h_left < 0); the face then leaves the liner dry
@@ -340,9 +349,27 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
                 new_carried = 0.0
             accumulation = (new_carried - carried[t, i]) / dt if i < 2 else 0.0
             carried[t, i] = new_carried
-            results[t][i] = RingResult(contacts, h_left, accumulation)
+            results[t][i] = RingResult(contacts, h_left, accumulation, probes)
     direction[:] = moving if moving != 0 else direction
     return LinerState(h, carried, released, direction, last_h0, dict(enumerate(splits))), results
+
+
+def _probe(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, memory, key, dt, alpha):
+    """A probe face's contact (:func:`_land_contact` on the base track), its squeeze memory
+    its own."""
+    c = _land_contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, 0.0,
+                      memory.get(key), dt, alpha)
+    _remember(memory, key, c, load, 0.0)
+    return c
+
+
+def _remember(memory, key, c, load, clearance):
+    """Keep a contact's h0 for the next step's squeeze term; a face lifted off lands again
+    without squeeze memory."""
+    if load > 0.0 and clearance == 0.0 and c.W_h == 0.0 and c.W_a == 0.0:
+        memory.pop(key, None)
+    else:
+        memory[key] = c.h0
 
 
 def _land_contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, clearance, h_last=None,

@@ -92,7 +92,8 @@ def _io():
              for i in (1, 2)),
            input_("tilt", 0.0, "rad", "Piston tilt about its pin, + turns the crown toward the "
                   "thrust side (PistonSecondaryMotion): where the streak runs the groove flanks, "
-                  "and the rings seated on them, turn by tilt cos(phi_gap3)", display_unit="deg",
+                  "and the rings seated on them, turn by tilt cos(phi_gap3); on the thrust and "
+                  "anti-thrust sides (h_min_thrust1, ...) by +- tilt", display_unit="deg",
                   min=-0.1, max=0.1),
            input_("v_p", 0.0, "m/s", "Piston velocity, + toward the crankcase (CrankKinematics "
                   "v_p): the sliding speed, whatever the host's step pattern", min=-1e3, max=1e3)]
@@ -128,6 +129,12 @@ def _io():
                         f"the crankcase "
                         f"(the lever of the face load in the twist, seed 002 Eq. 7)",
                         display_unit="mm")]
+        for side, phi in (("thrust", 0), ("anti", 180)):
+            outs += [output(f"h_min_{side}{i}", "m", f"Minimum film of ring {i} at phi = {phi} deg, "
+                            f"its face turned by twist{i} + tilt cos(phi) (base track's oil)",
+                            display_unit="um"),
+                     output(f"F_fric_{side}{i}", "N/m", f"Friction on ring {i} at phi = {phi} deg, "
+                            f"+ toward the crankcase (as h_min_{side}{i})")]
     outs += [
         output("mdot_up_scrape1", "kg/s", "Top ring up-scraping (LOC)", display_unit="g/h"),
         output("mdot_down_scrape1", "kg/s", "Top ring down-scraping (oil to the second land)",
@@ -226,15 +233,19 @@ class RingLinerLubrication(RingSlave):
         # a film under the face over the streak's width pushes it off by flex * W * width
         streak_stiffness = tuple(1.0 / (f * self.streak_width) if f > 0.0 else math.inf
                                  for f in (self.flex_ocr1, self.flex_ocr2, 0.0))
-        base = self._turned(0.0) or self.rings
+        base = self._turned(0.0, None) or self.rings
         self._base = base
+        # the thrust and anti-thrust sides of a tilted piston: the faces turned by +- tilt
+        probes = () if self.tilt == 0.0 else (self._turned(self.tilt, 0.0),
+                                              self._turned(-self.tilt, 180.0))
         try:
             film, results = liner_oil.step(self.liner, base, self.film, self.surfaces, self.oil,
                                            self._x, self.x_p, h, loads, trio("p_above"),
                                            trio("p_below"), streak_loads, streak_clear,
                                            self._tracks, streak_open, streak_stiffness,
                                            U_down=self._sliding_speed(),
-                                           streak_rings=self._tilted_at_streak())
+                                           streak_rings=self._tilted_at_streak(),
+                                           probe_rings=probes)
         except ValueError as err:
             raise FmiError(f"ring-liner contact failed at x_p = {self.x_p:g} m: {err}") from err
         widths = self._widths
@@ -256,13 +267,14 @@ class RingLinerLubrication(RingSlave):
         flanks by the piston's tilt there, tau = tilt cos(phi_gap3) (+ toward the thrust
         side's crown: on the thrust side the face's upper edge comes closer to the liner).
         None when nothing turns them."""
-        return self._turned(self.tilt * math.cos(math.radians(self.phi_gap3)))
+        return self._turned(self.tilt * math.cos(math.radians(self.phi_gap3)), self.phi_gap3)
 
-    def _turned(self, tau):
+    def _turned(self, tau, phi):
         """The rings with their faces turned by twist{i} + tau [rad] (+ inner edge up: the
-        face's upper edge comes closer to the liner): a barrel of radius R turned by an
-        angle has its minimum R times it nearer its upper edge (seed 002 §3.4: the twist
-        shapes the gap).  None when nothing turns them."""
+        face's upper edge comes closer to the liner), tau the piston's tilt at phi [deg]
+        (None: all round, no tilt): a barrel of radius R turned by an angle has its
+        minimum R times it nearer its upper edge (seed 002 §3.4: the twist shapes the
+        gap).  None when nothing turns them."""
         if tau == 0.0 and self.twist1 == 0.0 and self.twist2 == 0.0:
             return None
         out = list(self.rings)
@@ -270,11 +282,12 @@ class RingLinerLubrication(RingSlave):
             face = self.rings[i - 1].lands[0]
             offset = face.offset - getattr(self, f"face_radius{i}") * (tau + getattr(self, f"twist{i}"))
             if abs(offset) >= 0.5 * face.width:
+                where = "" if phi is None else f" at phi = {phi:g} deg"
                 raise FmiError(f"twist{i} = {getattr(self, f'twist{i}'):g} rad and tilt = {self.tilt:g} rad "
-                               f"turn ring {i}'s barrel minimum off its face (offset {offset:g} m, "
+                               f"turn ring {i}'s barrel minimum off its face{where} (offset {offset:g} m, "
                                f"face_width{i} / 2 = {0.5 * face.width:g} m): its edge would carry "
                                f"the load, which the barrel face does not describe; valid |twist{i} + "
-                               f"tilt cos(phi_gap3)| < {(0.5 * face.width - abs(face.offset)) / getattr(self, f'face_radius{i}'):g} rad")
+                               f"tilt cos(phi)| < {(0.5 * face.width - abs(face.offset)) / getattr(self, f'face_radius{i}'):g} rad")
             out[i - 1] = dataclasses.replace(self.rings[i - 1], lands=(dataclasses.replace(face, offset=offset),))
         return tuple(out)
 
@@ -310,6 +323,11 @@ class RingLinerLubrication(RingSlave):
             # from the turned barrel's minimum (RingDynamics turns the lever by R twist itself)
             faces = getattr(self, "_base", self.rings)
             setattr(self, f"load_shift{i}", float(c.centre - faces[i - 1].lands[0].offset) if c else 0.0)
+            probes = self._results[0][i - 1].probes if self._results else ()
+            for k, side in enumerate(("thrust", "anti")):  # untilted: the base track's
+                p = probes[k] if probes else c
+                setattr(self, f"h_min_{side}{i}", float(p.h0) if p else 0.0)
+                setattr(self, f"F_fric_{side}{i}", float(p.friction) if p else 0.0)
         (self.mdot_up_scrape1, self.mdot_down_scrape1, self.mdot_up_scrape2,
          self.mdot_down_scrape2) = (float(r) for r in self._rates)
         self.mdot_to_land2, self.mdot_to_land2_streak = self._to_land2, self._to_land2_streak
