@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from dataclasses import replace
 import zipfile
@@ -209,6 +210,57 @@ def _sweep(args):
     return 0 if not (res["failures"] or partial) else 1
 
 
+def _lifetime(args):
+    from .fmi.build import ensure_built
+    from .master.results import write_records
+    from .sweep import lifetime
+    from .sweep.store import Store
+    from .system import scenario
+
+    for r in args.rpm:
+        if not (math.isfinite(r) and abs(r) <= 1000.0):
+            raise ValueError(f"--rpm {r:g}: valid -1000 to 1000 rpm (a ring's turn about the bore axis)")
+    _at_least("--near", args.near, 0.0, "> 0 deg")
+    folder = Path(args.sweep or Path("results") / f"{Path(args.scenario).stem}_sweep")
+    out = Path(args.out or Path("results") / f"{Path(args.scenario).stem}_lifetime")
+    _check_outputs(out)
+    store = Store.existing(folder)
+    swept = store.meta.get("scenario")
+    if swept != Path(args.scenario).name:
+        raise ValueError(f"{folder} holds a sweep of {swept}, not of {Path(args.scenario).name}; "
+                         f"name its sweep with --sweep")
+    base = store.baseline()
+    if base is None:
+        raise ValueError(f"{folder} has no baseline yet: let ringfmu sweep finish its first stage")
+    ensure_built(args.dest)
+    sc = scenario.load(args.scenario, args.dest)
+    gaps = sc.start_values.get("RingDynamics", {})
+    phi0 = args.phi0 or [gaps.get(f"phi_gap{i}", 0.0) for i in (1, 2, 3)]
+    loc_map = lifetime.LocMap.from_rows(list(store.results().values()), base)
+    life = lifetime.follow(loc_map, phi0, args.rpm, args.hours, args.max_step)
+    table = lifetime.summary(life, loc_map, args.near)
+    out.mkdir(parents=True, exist_ok=True)
+    written = [lifetime.write(life, out / "lifetime.csv"),
+               write_records(table, out / "summary.csv"),
+               lifetime.plot(life, loc_map, out / "lifetime.png", sc.name)]
+    if args.animate:
+        written.append(lifetime.animate(life, out / "lifetime.gif", title=sc.name))
+    g = lifetime.G_PER_H
+    print(f"{sc.name}: {args.hours:g} h, gaps from {' / '.join(f'{p:g}' for p in phi0)} deg turning "
+          f"at {' / '.join(f'{r:g}' for r in args.rpm)} rpm, {len(life.t)} instants, the map of "
+          f"{len(store.results())} arrangements in {folder}")
+    for r in table:
+        print(f"  {r['mechanism']:>28}: {r['time average'] * g:.4g} g/h on average (sd "
+              f"{r['standard deviation'] * g:.3g}, {r['least'] * g:.3g} - {r['most'] * g:.3g}); "
+              f"random rotation {r['random-rotation average'] * g:.4g} g/h")
+    share = next(v for k, v in table[0].items() if k.startswith("share"))
+    print(f"  oil ring gap within {args.near:g} deg of the second or the top ring gap: "
+          f"{100.0 * share:.2f} % of the time; liner vaporization {loc_map.vaporization[0] * g:.4g} "
+          f"(top ring at rest) - {loc_map.vaporization[1] * g:.4g} g/h (turning fast)")
+    print("wrote " + ", ".join(str(p) for p in written))
+    return 0
+
+
 def _check_physics(args):
     from .fmi.build import ensure_built
     from .validation import scorecard
@@ -305,6 +357,23 @@ def main(argv=None) -> int:
                    "an interrupted sweep resumes there")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=_sweep)
+    p = command("lifetime", help="LOC over time: the sweep's LOC map along the gaps' rotation "
+                "(issue 23; the rotation speeds given)")
+    p.add_argument("scenario")
+    p.add_argument("--hours", type=float, required=True, help="hours of operation")
+    p.add_argument("--rpm", type=float, nargs=3, required=True, metavar=("TOP", "SECOND", "OIL"),
+                   help="each ring's rotation about the bore axis [rpm], + as phi grows "
+                   "(measured: no unit predicts it yet)")
+    p.add_argument("--phi0", type=float, nargs=3, default=None, metavar=("TOP", "SECOND", "OIL"),
+                   help="start gap angles [deg] (default: the scenario's)")
+    p.add_argument("--sweep", default=None, help="the sweep's folder (default: results/<scenario>_sweep)")
+    p.add_argument("--max-step", type=float, default=0.5,
+                   help="most a relative gap angle moves between two instants [deg]")
+    p.add_argument("--near", type=float, default=4.0,
+                   help="an oil ring gap this close to another gap counts as aligned [deg]")
+    p.add_argument("--animate", action="store_true", help="also write lifetime.gif")
+    p.add_argument("--out", default=None, help="folder (default: results/<scenario>_lifetime)")
+    p.set_defaults(func=_lifetime)
     p = command("check-physics", help="the published-figure scorecard (validation/figures.toml)")
     p.add_argument("--full", action="store_true",
                    help="every figure (the sweep subsets take minutes: 8 on this 2-core machine); default: the fast ones")

@@ -15,7 +15,7 @@ class Store:
     """``results.jsonl`` (arrangements), ``failures.jsonl``, ``baseline.pkl`` in a folder."""
 
     def __init__(self, folder, meta: dict):
-        self.folder = Path(folder)
+        self.folder, self.meta = Path(folder), meta
         self.folder.mkdir(parents=True, exist_ok=True)
         meta_path = self.folder / "sweep.json"
         if meta_path.exists():
@@ -30,6 +30,15 @@ class Store:
         self.results_path = self.folder / "results.jsonl"
         self.failures_path = self.folder / "failures.jsonl"
         self.baseline_path = self.folder / "baseline.pkl"
+
+    @classmethod
+    def existing(cls, folder) -> "Store":
+        """A finished or interrupted sweep's folder, to read; FileNotFoundError without one."""
+        meta_path = Path(folder) / "sweep.json"
+        if not meta_path.exists():
+            raise FileNotFoundError(f"{folder} holds no sweep (no sweep.json): run ringfmu sweep "
+                                    f"on the scenario first, or name its folder")
+        return cls(folder, json.loads(meta_path.read_text()))
 
     def results(self) -> dict:
         """Finished arrangements by key (a line cut off by a crash is ignored)."""
