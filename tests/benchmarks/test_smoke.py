@@ -48,3 +48,8 @@ def test_bench_equilibrium_runs(fmu_dir):
                                                          "isuzu_4jj1_2000rpm.toml"),
                "--max-cycles", "8", fmus=fmu_dir)
     assert "stepped cycles" in out and "brute force / equilibrium" in out
+
+
+def test_bench_lifetime_runs(fmu_dir):
+    out = _run("bench_lifetime.py", "--hours", "0.05", fmus=fmu_dir)
+    assert "ratio engine-hour of rotation / periodic cycle" in out
