@@ -159,25 +159,35 @@ def write(life: Life, path, rows=20000) -> Path:
     return path
 
 
-def plot(life: Life, loc_map: LocMap, path, title="") -> Path:
-    """Gap angles against time, and LOC per mechanism against time with the map's range
-    (the sweep's least to most) as a band."""
+def _bins(v, n):
+    """v cut into n bins: each bin's least, mean and most (a spike of one instant stays)."""
+    k = max(1, len(v) // n)
+    b = v[: len(v) // k * k].reshape(-1, k)
+    return b.min(axis=1), b.mean(axis=1), b.max(axis=1)
+
+
+def plot(life: Life, loc_map: LocMap, path, title="", bins=4000) -> Path:
+    """Each gap's turns against time, and LOC per mechanism against time (each bin's
+    least to most shaded, its mean drawn) with the map's range (the sweep's least to
+    most) as a band."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    k = max(1, len(life.t) // 20000)
-    hours = life.t[::k] / 3600.0
+    hours = _bins(life.t / 3600.0, bins)[1]
     fig, axes = plt.subplots(1 + len(MECHANISMS), 1, figsize=(9, 7), sharex=True)
     for i, label in enumerate(("top ring", "second ring", "oil control ring")):
-        axes[0].plot(hours, life.phi[i, ::k], ".", ms=1, label=label)
-    axes[0].set_ylabel("gap angle [deg]")
-    axes[0].legend(fontsize=8, markerscale=8)
+        turns = np.unwrap(np.radians(life.phi[i])) / (2.0 * np.pi)
+        axes[0].plot(hours, _bins(turns, bins)[1], label=label)
+    axes[0].set_ylabel("gap position [turns]")
+    axes[0].legend(fontsize=8)
     for ax, m in zip(axes[1:], MECHANISMS):
         v = loc_map.values[m] * G_PER_H
-        ax.axhspan(v.min(), v.max(), color="0.85", label="the sweep's range")
-        ax.plot(hours, life.loc[m][::k] * G_PER_H, lw=0.8, label=m.replace("_", " "))
+        ax.axhspan(v.min(), v.max(), color="0.88", label="the sweep's range")
+        lo, mean, hi = _bins(life.loc[m] * G_PER_H, bins)
+        ax.fill_between(hours, lo, hi, color="C1", alpha=0.5, lw=0, label="least to most")
+        ax.plot(hours, mean, lw=0.8, color="C0", label=m.replace("_", " "))
         ax.set_ylabel("LOC [g/h]")
         ax.legend(fontsize=8)
     axes[-1].set_xlabel("time [h]")
