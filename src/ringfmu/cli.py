@@ -220,7 +220,7 @@ def _lifetime(args):
     for r in args.rpm:
         if not (math.isfinite(r) and abs(r) <= 1000.0):
             raise ValueError(f"--rpm {r:g}: valid -1000 to 1000 rpm (a ring's turn about the bore axis)")
-    _at_least("--near", args.near, 0.0, "> 0 deg")
+    _at_least("--near", args.near, 0.0, ">= 0 deg")
     folder = Path(args.sweep or Path("results") / f"{Path(args.scenario).stem}_sweep")
     out = Path(args.out or Path("results") / f"{Path(args.scenario).stem}_lifetime")
     _check_outputs(out)

@@ -70,6 +70,13 @@ def test_an_incommensurate_rotation_averages_to_the_random_rotation_mean(loc_map
     assert share == pytest.approx(2 * 8.0 / 360.0, rel=0.1)
 
 
+def test_the_instants_resolve_every_pair_of_gaps():
+    """No relative angle moves more than max_step between instants, the oil ring's from
+    the second ring's too (counter-turning at 1 and -1 rpm: 12 deg/s apart)."""
+    t = lifetime.instants((0.0, 1.0, -1.0), hours=0.1, max_step=0.5)
+    assert 12.0 * (t[1] - t[0]) <= 0.5 < 12.0 * (t[1] - t[0]) * 1.001
+
+
 def test_too_many_instants_and_no_hours_are_one_line_each(loc_map):
     with pytest.raises(ValueError, match="--hours 0: valid > 0"):
         lifetime.follow(loc_map, (0.0, 0.0, 0.0), (0.0, 1.0, 2.0), hours=0.0)

@@ -99,7 +99,7 @@ def instants(rpm, hours: float, max_step: float) -> np.ndarray:
     if not max_step > 0.0:
         raise ValueError(f"--max-step {max_step:g}: valid > 0 deg")
     w = 6.0 * np.asarray(rpm, dtype=float)  # deg/s
-    relative = max(abs(w[1] - w[0]), abs(w[2] - w[0]))
+    relative = max(abs(w[1] - w[0]), abs(w[2] - w[0]), abs(w[2] - w[1]))  # every pair's
     seconds = hours * 3600.0
     n = 2 if relative == 0.0 else int(math.ceil(seconds * relative / max_step)) + 1
     if n > MAX_INSTANTS:
