@@ -236,7 +236,8 @@ def _lifetime(args):
     sc = scenario.load(args.scenario, args.dest)
     gaps = sc.start_values.get("RingDynamics", {})
     phi0 = args.phi0 or [gaps.get(f"phi_gap{i}", 0.0) for i in (1, 2, 3)]
-    loc_map = lifetime.LocMap.from_rows(list(store.results().values()), base)
+    rows = list(store.results().values())
+    loc_map = lifetime.LocMap.from_rows(rows, base)
     life = lifetime.follow(loc_map, phi0, args.rpm, args.hours, args.max_step)
     table = lifetime.summary(life, loc_map, args.near)
     out.mkdir(parents=True, exist_ok=True)
@@ -248,7 +249,7 @@ def _lifetime(args):
     g = lifetime.G_PER_H
     print(f"{sc.name}: {args.hours:g} h, gaps from {' / '.join(f'{p:g}' for p in phi0)} deg turning "
           f"at {' / '.join(f'{r:g}' for r in args.rpm)} rpm, {len(life.t)} instants, the map of "
-          f"{len(store.results())} arrangements in {folder}")
+          f"{len(rows)} arrangements in {folder}")
     for r in table:
         print(f"  {r['mechanism']:>28}: {r['time average'] * g:.4g} g/h on average (sd "
               f"{r['standard deviation'] * g:.3g}, {r['least'] * g:.3g} - {r['most'] * g:.3g}); "

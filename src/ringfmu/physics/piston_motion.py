@@ -141,9 +141,9 @@ class Skirt:
 def external(piston: Piston, loads: Loads, skirt_axial: tuple[float, float]) -> np.ndarray:
     """Generalised forces of gas, rod, inertia and the skirt's axial friction on (e, beta):
     the first is the rod's side force on the pin [N] (+ toward thrust), the second the
-    moment about the pin [N m].  ``skirt_axial`` is the skirt's axial force on the piston
-    [N] (+ up) and its moment about the pin [N m]: it acts at the skirt's surface, R off
-    the axis (Zhu et al. 1992 Eq. 4's friction moment), taken from the sub-step before."""
+    moment about the pin [N m].  ``skirt_axial``: the skirt's axial friction on the
+    piston [N] (+ up) and its moment about the pin [N m] (M_f, Zhu et al. 1992's friction
+    moment), from the sub-step before."""
     F_axial_skirt, M_axial_skirt = skirt_axial
     F_gas = (loads.p_cyl - loads.p_case) * piston.area
     m = piston.m_piston + piston.m_pin
@@ -203,8 +203,9 @@ def advance(skirt: Skirt, s: State, loads: Loads, h: float, dt_max: float,
             max_substeps: int = 4096) -> tuple[State, dict, tuple[float, float], int]:
     """Advance the state over h [s] in sub-steps of at most dt_max, halved where the least
     film would change by more than a third of itself.  Returns (state, pads, the skirt's
-    axial friction and its moment at the end (:func:`axial`), sub-steps taken); RuntimeError past ``max_substeps`` and where
-    the skirt would reach through the liner (no film is left to model there)."""
+    axial friction and its moment at the end (:func:`axial`), sub-steps taken);
+    RuntimeError past ``max_substeps`` and where the skirt would reach through the liner
+    (no film is left to model there)."""
     t, n, dt = 0.0, 0, min(dt_max, h)
     out = _pads_at(skirt, s, s.e_dot, s.beta_dot, loads.v_p)
     h0, skirt_axial = least_film(out), axial(out)
