@@ -1,6 +1,5 @@
 """A non-editable install (``pip install .``) finds its models and scenarios and builds."""
 import subprocess
-import sys
 import venv
 from pathlib import Path
 

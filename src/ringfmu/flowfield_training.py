@@ -18,7 +18,6 @@ from tqdm import tqdm
 from .flowfield_net import FlowFieldNet, ssim
 from .physics import land_cfd
 from .physics.flow_predictor import DECODER, FC, nearest_base, normalise
-from .physics.land_gas import CrossSection
 
 from . import MODELS
 WEIGHTS = "flowfield.pt"  # the torch state (training, reproducibility)

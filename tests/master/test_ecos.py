@@ -4,7 +4,6 @@ their one name, steps it, and agrees with our master on the same step.  ecos exc
 the connections after all units stepped (Jacobi) as libcosim does: the same tolerances
 (tests/master/test_libcosim.py)."""
 import math
-from pathlib import Path
 
 import pytest
 

@@ -112,3 +112,27 @@ def test_a_barrel_face_stiffens_the_twist_by_its_load_times_its_radius():
     assert M - F_r * 0.18 * theta == pytest.approx(K * theta, rel=1e-9)
     assert ra.twist(barrel, loads(), 0.0)[0] == pytest.approx(
         (RING.tension_load * 0.3e-3) / (K + RING.tension_load * 0.18), rel=1e-12)
+
+
+def test_two_lands_on_one_body_hold_the_twist_at_their_neutral_twist():
+    """An oil control ring's two lands resist a twist off their neutral twist theta_n
+    with the film's moment S (theta - theta_n) (physics.twin_land): theta = (K theta_0 + M +
+    S theta_n) / (K + S) on the side of theta_n it ends on, theta_n itself as S grows, and
+    at most the whole face load on one land, F_r p / 2, in the moment."""
+    ocr = ra.RingSection(**{**RING.__dict__, "land_pitch": 2.7e-3})
+    lo = loads(friction=40.0)  # the friction's moment turns it: M = F w / 2
+    K, M, F_r = ocr.torsional_stiffness, 40.0 * RING.width / 2.0, ra.radial_load(ocr, lo)
+    assert ra.twist(ocr, lo, 0.0)[0] == pytest.approx(M / K, rel=1e-12)  # no film moment
+    for S_above, S_below, theta_n in ((3e3, 1e2, 0.0), (1e2, 3e3, 4e-4), (5e4, 5e4, -1e-4)):
+        twin = ra.Loads(1e5, 1e5, 1e5, 0.0, 40.0, 0.0, theta_n, (S_above, S_below))
+        theta, _ = ra.twist(ocr, twin, 0.0)
+        S = S_above if theta > theta_n else S_below
+        assert theta == pytest.approx((M + S * theta_n) / (K + S), rel=1e-12)
+        assert (theta > theta_n) == (M > K * theta_n)  # the side the moment at theta_n takes it
+    stiff = ra.Loads(1e5, 1e5, 1e5, 0.0, 40.0, 0.0, 2e-4, (1e9, 1e9))
+    assert ra.twist(ocr, stiff, 0.0)[0] == pytest.approx(2e-4, rel=1e-4)
+    # a moment beyond what one land can take: the film's moment stops at F_r p / 2
+    big = ra.Loads(1e5, 1e5, 1e5, 0.0, 4e3, 0.0, 0.0, (1e9, 1e9))
+    cap = F_r * 2.7e-3 / 2.0
+    theta, _ = ra.twist(ocr, big, 0.0)
+    assert theta == pytest.approx((4e3 * RING.width / 2.0 - cap) / K, rel=1e-12)

@@ -90,7 +90,8 @@ def test_oil_transport_reports_the_settled_land(serial):
     for r in res["rows"]:
         assert r["transport_cycles"] <= SETTINGS.transport_cycles and r["settle_cycles"] > 0
         balance = r["to_land2"] - r["released"] - r["reverse_flow"]
-        assert abs(balance) <= 2.0 * SETTINGS.transport_tol * r["to_land2"], r["key"]
+        # (an arrangement with no supply releases rounding: 1e-9 of the 1 mg/h floor)
+        assert abs(balance) <= 2.0 * SETTINGS.transport_tol * r["to_land2"] + 1e-9 * SETTINGS.periodic_floor, r["key"]
 
 
 def test_the_crown_land_passes_on_what_reaches_it_in_its_periodic_state(serial):

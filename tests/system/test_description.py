@@ -52,6 +52,9 @@ def test_derived_positions_and_clearances_follow_the_drawing(fmu_dir):
     for i in (1, 2, 3):
         assert gn[f"clearance{i}"] == pytest.approx(rd[f"groove_width{i}"] - rd[f"height{i}"])
     assert ot["clearance2"] == gn["clearance2"] and ot["h_land2"] == gn["h_land2"]
+    # the oil ring's lands flush with its flanks unless the drawing says otherwise
+    assert rll["ocr_land_pitch"] == rd["land_pitch3"] == pytest.approx(
+        rd["height3"] - rll["ocr_land_width"])
 
 
 def test_the_grooves_sit_above_the_pin_by_the_compression_height(fmu_dir, tmp_path):
@@ -134,6 +137,9 @@ def test_flank_oil_is_thinner_than_at_40_degC():
     ('tangential_force = "15 N"', 'tangential_force = "15 N"\nfree_gap = "10 mm"',
      r"\[ring1\] needs exactly one of tangential_force and free_gap"),
     ('nu100 = "14.0 mm2/s"', 'nu100 = "95 mm2/s"', r"nu100 = 9.5e-05 m2/s must be below nu40"),
+    ('land_width = "0.3 mm"', 'land_width = "0.3 mm"\nland_pitch = "2.9 mm"',
+     r"\[ring3\] land_pitch = 2.9 mm must exceed land_width = 0.3 mm and keep both lands on the "
+     r"ring: at most height - land_width = 2.7 mm"),
 ])
 def test_a_description_that_contradicts_itself_is_refused_naming_both_values(
         fmu_dir, tmp_path, old, new, message):

@@ -124,6 +124,13 @@ def _secant(x0, lo, hi, P):
     return math.nan
 
 
+@njit(**_JIT)
+def carried(P, h0):
+    """(W_h, W_a, film) at the minimum film h0 with the parameters P (its load unused):
+    what :func:`contact` balances against the load, film as in :func:`_parts`."""
+    return _parts(h0, P)
+
+
 def parameters(width, curvature, offset, taper, load, U_down, mu, p_top, p_bottom, h_in, sigma,
                asperity_prefactor, h_prev, dt, squeeze, alpha, n_film, n_asperity):
     """The parameter vector of :func:`contact`."""

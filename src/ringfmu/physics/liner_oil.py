@@ -20,13 +20,14 @@ Every volume is accounted for: liner + carried + released - supplied is constant
 from __future__ import annotations
 
 import math
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import brentq
 
 from . import oil as oil_props
-from . import ring_film, ring_liner
+from . import ring_film, ring_liner, twin_land
 
 TRACKS = ("base", "streak")
 #: where a ring's carried oil goes when its stroke ends: (moving up, moving down)
@@ -42,11 +43,16 @@ class RingFaces:
     z : float
         Axial position of the ring's face centre below the top-ring upper flank [m].
     lands : tuple of FaceProfile
-        Faces from top to bottom; the load is shared equally.
+        Faces from top to bottom.
+    pitch : float
+        Axial distance between the centres of two lands on one rigid body [m]: their
+        neutral twist and the films' twist stiffness are kept (:mod:`.twin_land`); 0:
+        lands apart.  Either way the load is shared equally.
     """
 
     z: float
     lands: tuple
+    pitch: float = 0.0
 
 
 @dataclass
@@ -64,6 +70,9 @@ class LinerState:
     #: track -> {node: [(from, to, film), ...]}: nodes a sweep ended in, in pieces (one
     #: side swept, the other not)
     split: dict = field(default_factory=dict)
+    #: (track, ring, leading land) -> twin_land.Neutral of the last step in that sliding
+    #: direction (two lands on one body)
+    neutral: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -278,6 +287,7 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
     h = state.h.copy()
     last_h0 = dict(state.last_h0)
     splits = [dict(state.split.get(t, {})) for t in range(len(TRACKS))]
+    neutral = dict(state.neutral)
     carried = state.carried.copy()
     released = {k: v.copy() for k, v in state.released.items()}
     moving = np.sign(x_new - x_old)  # + piston going down
@@ -310,10 +320,13 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
             streak_gap = t == 1 and i == 2  # the oil ring gap lays the streak itself
             open_ = streak_open[i] if t == 1 else 0.0
             faces = streak_rings[i] if t == 1 and streak_rings is not None else rings[i]
-            lands = () if streak_gap or open_ >= 1.0 else (
-                faces.lands if moving < 0 else faces.lands[::-1])
-            for j, land in enumerate(lands):
-                load = (streak_loads[i] if t == 1 else loads[i]) / len(rings[i].lands)
+            n = len(faces.lands)  # the leading land first: the top one going up
+            lands = () if streak_gap or open_ >= 1.0 else (range(n) if moving < 0 else range(n - 1, -1, -1))
+            total = streak_loads[i] if t == 1 else loads[i]
+            twin = bool(lands) and n == 2 and faces.pitch > 0.0 and total > 0.0
+            met_by, h_first = {}, h_in  # land -> contact
+            for j, m in enumerate(lands):
+                land, load = faces.lands[m], total / n
                 clearance = streak_clearance[i] if t == 1 else 0.0
                 c = _land_contact(land, load, U_down, mu, p_above[i], p_below[i], h_in, surfaces,
                                   clearance, last_h0.get((t, i, j)), dt, oil.alpha0,
@@ -321,14 +334,18 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
                                   loads[i] / len(rings[i].lands), last_h0, (t, i, j, "ref"))
                 _remember(last_h0, (t, i, j), c, load, clearance)
                 contacts.append(c)
+                met_by[m] = c
                 if t == 0 and j == 0 and i < 2 and probe_rings:
                     probes = tuple(_probe(faces_k[i].lands[0], load, U_down, mu, p_above[i],
                                           p_below[i], h_in, surfaces, last_h0, (t, i, j, "probe", k),
                                           dt, oil.alpha0) for k, faces_k in enumerate(probe_rings))
-                # never more than it has, and never less than nothing: a gas pressure
-                # across a face held off the liner can drive more oil back under it than
-                # the sliding brings (film.h_left < 0); the face then leaves the liner dry
-                h_in = min(max(c.film.h_left, 0.0) if c.film else h_in, h_in)
+                h_in = _left(c, h_in)
+            if twin:  # the neutral twist per sliding direction: the leading land shapes it
+                side = (t, i, lands[0])
+                neutral[side] = _neutral(faces, total, met_by, neutral.get(side), tuple(lands), h_first,
+                                         U_down, _twin_films(faces, tuple(lands), U_down, mu,
+                                                             p_above[i], p_below[i], surfaces,
+                                                             oil.alpha0, dt, last_h0, (t, i)))
             # the part under the gap keeps what came in; the faced part what the face left
             h_left = open_ * available / L + (1.0 - open_) * h_in
             if streak_gap and moving < 0:  # going up it lays the streak, from crankcase oil
@@ -351,7 +368,75 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
             carried[t, i] = new_carried
             results[t][i] = RingResult(contacts, h_left, accumulation, probes)
     direction[:] = moving if moving != 0 else direction
-    return LinerState(h, carried, released, direction, last_h0, dict(enumerate(splits))), results
+    return (LinerState(h, carried, released, direction, last_h0, dict(enumerate(splits)), neutral),
+            results)
+
+
+def _neutral(faces, load, met_by, last, order, h_first, U_down, films):
+    """The neutral twist and the film's twist stiffnesses of a two-land ring this step
+    (twin_land), from its lands solved at half the load each (``met_by``: land ->
+    contact) in the sweep's ``order`` (the leading land's inlet film ``h_first``, its
+    film the trailing one's); ``last``'s where one carried nothing (its film says nothing
+    of where the ring sits).  The stiffnesses are ``last``'s while the sliding speed, the
+    load and the inlet film are within twin_land.SAME of its (the twist changes little
+    mid-stroke), else two secants: the leading land's film moved by twin_land.EPS toward
+    the liner or away (the load that takes is its film's, no root to solve), and the
+    trailing land solved for the rest of the ring's load on the film the leading one then
+    leaves.  ``films``: :func:`_twin_films`."""
+    if not (len(met_by) == 2 and all(c.W_h + c.W_a > 0.0 for c in met_by.values())):
+        return last
+    h = {m: met_by[m].h0 for m in (0, 1)}
+    theta = twin_land.geometric_twist((h[0], h[1]), faces.pitch)
+    point = (U_down, load, h_first)
+    if last is not None and twin_land.near(point, last.point):
+        return dataclasses.replace(last, twist=theta)
+    solve, at = films
+    lead, trail = order
+    S = []
+    for side in (0, 1):  # load onto the top land, then onto the bottom one: the leading land
+        moved = dict(h)  # closes if it is the one to gain
+        moved[lead] = h[lead] * (1.0 - twin_land.EPS if lead == side else 1.0 + twin_land.EPS)
+        W_h, W_a, film = at(lead, moved[lead], h_first)
+        rest = load - W_h - W_a
+        c = solve(trail, rest, _left_of(film, h_first), h[trail]) if rest > 0.0 else None
+        if c is not None and c.W_h + c.W_a > 0.0:
+            moved[trail] = c.h0
+            gained = (W_h + W_a if lead == 0 else rest) - met_by[0].W_h - met_by[0].W_a
+        else:  # the leading land alone carries the ring that much nearer: all the trailing
+            # land's half moved over a twist of the leading land's move at most, a lower bound
+            gained = 0.5 * load * (1.0 if side == 0 else -1.0)
+        S.append(twin_land.secant(gained, twin_land.geometric_twist((moved[0], moved[1]), faces.pitch)
+                                  - theta, faces.pitch))
+    return twin_land.Neutral(theta, *S, point)
+
+
+def _left_of(film, h_in):
+    """The film a face leaves on the liner: what its film leaves, never more than it met
+    nor less than nothing (a gas pressure across a face held off the liner can drive
+    more oil back under it than the sliding brings, film.h_left < 0: it leaves the liner
+    dry)."""
+    return min(max(film.h_left, 0.0) if film else h_in, h_in)
+
+
+def _left(c, h_in):
+    return _left_of(c.film, h_in)
+
+
+def _twin_films(faces, order, U_down, mu, p_top, p_bottom, surfaces, alpha, dt, memory, key):
+    """For :func:`_neutral`: solve(m, load, h_in, guess), land m's contact at a load, and at(m,
+    h0, h_in), its loads and film at a given film, each with its squeeze memory read, not
+    written (the split's contact is the step's)."""
+    def last(m):
+        return memory.get((*key, order.index(m)))
+
+    def solve(m, load, h_in, guess=None):
+        return _land_contact(faces.lands[m], load, U_down, mu, p_top, p_bottom, h_in, surfaces,
+                             0.0, last(m), dt, alpha, guess=guess)
+
+    def at(m, h0, h_in):
+        return ring_liner.carried(faces.lands[m], h0, U_down, mu, p_top, p_bottom, h_in, surfaces,
+                                  last(m), dt, alpha)
+    return solve, at
 
 
 def _probe(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, memory, key, dt, alpha):
@@ -373,7 +458,8 @@ def _remember(memory, key, c, load, clearance):
 
 
 def _land_contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, clearance, h_last=None,
-                  dt=None, alpha=0.0, stiffness=math.inf, mean_load=0.0, memory=None, key=None):
+                  dt=None, alpha=0.0, stiffness=math.inf, mean_load=0.0, memory=None, key=None,
+                  guess=None):
     """Contact of one land; with no load (the ring collapsed radially) it leaves the oil
     alone, and so it does when the film would carry more than its load at any film
     thickness: the gas pressure across the wetted face (p_top to p_bottom over the face,
@@ -390,7 +476,8 @@ def _land_contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, clear
     conformability.RingModel.flexibility), instead of a fixed film floor that carried
     kN/m.  ``memory[key]`` (when given) keeps h_ref from one step to the next: its root
     search starts there (secant steps from the last root instead of Brent over the
-    whole range: the same root to 1e-10, in a third of the film solves)."""
+    whole range: the same root to 1e-10, in a third of the film solves).  The root search
+    of a loaded face starts at ``guess`` (default h_last)."""
     if load <= 0.0 and clearance <= 0.0:
         return ring_liner.Contact(h_in, 0.0, 0.0, 0.0, 0.0, None, land.offset)
     if clearance > 0.0:
@@ -404,7 +491,8 @@ def _land_contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, clear
         return _standing_off(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces,
                              clearance + h_ref, stiffness, alpha)
     return ring_liner.contact(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces,
-                              guess=h_last, h_prev=h_last, dt=dt, alpha=alpha, lift_off=True)
+                              guess=h_last if guess is None else guess, h_prev=h_last, dt=dt,
+                              alpha=alpha, lift_off=True)
 
 
 def _standing_off(land, load, U_down, mu, p_top, p_bottom, h_in, surfaces, c, k, alpha):

@@ -91,6 +91,10 @@ class RingSection:
         smaller than it.
     flank_wetted : float
         Fraction of the ring width the flank oil wets; the squeeze film acts over it [-].
+    land_pitch : float
+        Axial distance between the centres of two lands on the face (a two-land oil
+        control ring) [m]: the film's twist moment (:class:`Loads` ``twist_stiffness``)
+        is at most the whole face load on one land, F_r p / 2; 0: one face.
     """
 
     bore: float
@@ -107,6 +111,7 @@ class RingSection:
     flank_roughness: float = 1e-6
     flank_oil: float = 3e-6
     flank_wetted: float = 0.3
+    land_pitch: float = 0.0
 
     @property
     def mass_per_length(self) -> float:
@@ -156,6 +161,10 @@ class Loads:
     a_piston: float
     friction: float
     load_shift: float = 0.0  # where the face load acts, from face_offset, + toward the crankcase
+    # two lands on one body (physics.twin_land): the twist at which they carry half the
+    # load each [rad], and the film's moment per radian off it [N m/m per rad]
+    twist_neutral: float = 0.0
+    twist_stiffness: tuple = (0.0, 0.0)  # for twists above and below twist_neutral
 
 
 def axial_force(ring: RingSection, loads: Loads) -> float:
@@ -175,7 +184,10 @@ def twist(ring: RingSection, loads: Loads, reaction: float):
     (Eq. 8) beyond what the groove reaction's friction holds.  The face load's lever is
     face_offset + load_shift - R theta (the twisted barrel's minimum), so the twist is
     solved with the stiffness F_r R beside K: at full load F_r R / K reaches some 20, and
-    a lever lagged one step behind the twist would not settle.
+    a lever lagged one step behind the twist would not settle.  So is the film moment of
+    two lands on one body, -S (theta - theta_n) (:mod:`.twin_land`: ``twist_stiffness`` S
+    about ``twist_neutral`` theta_n, one S above it and one below), capped at F_r p / 2,
+    the whole load on one land.
 
     Parameters
     ----------
@@ -198,12 +210,23 @@ def twist(ring: RingSection, loads: Loads, reaction: float):
          + F_r * (ring.face_offset + loads.load_shift))
     B = max(F_r, 0.0) * ring.face_radius
     K, r, pre = ring.torsional_stiffness, abs(reaction) * w / 2.0, ring.pretwist
-    if abs(A - B * pre) <= r:
+    theta_n, cap = loads.twist_neutral, max(F_r, 0.0) * ring.land_pitch / 2.0
+
+    def film(theta):  # the lands' moment resisting a twist off theta_n
+        S = loads.twist_stiffness[0 if theta > theta_n else 1]
+        return min(max(S * (theta - theta_n), -cap), cap)
+
+    held = A - B * pre - film(pre)  # the moment at the pretwist
+    if abs(held) <= r:
         theta = pre
-    elif A - B * pre > r:
-        theta = (K * pre + A - r) / (K + B)
     else:
-        theta = (K * pre + A + r) / (K + B)
+        # K (theta - pre) + B theta + film(theta) = A -+ r: monotone in theta, linear on
+        # each side of theta_n until the film's moment reaches its cap
+        rhs = K * pre + A - math.copysign(r, held)
+        S = loads.twist_stiffness[0 if rhs > (K + B) * theta_n else 1]
+        theta = (rhs + S * theta_n) / (K + B + S)
+        if abs(S * (theta - theta_n)) > cap:
+            theta = (rhs - math.copysign(cap, theta - theta_n)) / (K + B)
     limit = ring.clearance / w
     if abs(theta) > limit:
         return math.copysign(limit, theta), True

@@ -134,12 +134,7 @@ def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max
     """
     if not load > 0.0:
         raise ValueError(f"face load = {load:g} N/m must be positive: the ring has left the liner")
-    squeeze = bool(h_prev is not None and dt and abs(U_down) < U_SQUEEZE)
-    P = contact_kernel.parameters(
-        profile.width, profile.curvature, profile.offset, profile.taper, load, U_down, mu, p_top,
-        p_bottom, h_in, s.sigma, roughness.asperity_prefactor(s.sigma, s.eta, s.beta, s.E_c),
-        h_prev if squeeze else 0.0, dt if squeeze else 0.0, squeeze, alpha, ring_film.N_GRID,
-        ASPERITY_NODES)
+    P = _parameters(profile, load, U_down, mu, p_top, p_bottom, h_in, s, h_prev, dt, alpha)
     status, h0, W_h, W_a, film = contact_kernel.contact(P, -1.0 if guess is None else guess, h_max)
     if status == contact_kernel.TOO_THICK and lift_off:
         return Contact(h_max, 0.0, 0.0, 0.0, 0.0, None, profile.offset)
@@ -152,3 +147,22 @@ def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max
     friction = (film.F if film else 0.0) + sign * s.zeta * W_a
     return Contact(h0, W_h, W_a, friction, abs(friction * U_down), film,
                    load_centre(profile, h0, W_h, W_a, film, U_down, s))
+
+
+def _parameters(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_prev, dt, alpha):
+    """contact_kernel's parameter vector; the squeeze term where the sliding is slow."""
+    squeeze = bool(h_prev is not None and dt and abs(U_down) < U_SQUEEZE)
+    return contact_kernel.parameters(
+        profile.width, profile.curvature, profile.offset, profile.taper, load, U_down, mu, p_top,
+        p_bottom, h_in, s.sigma, roughness.asperity_prefactor(s.sigma, s.eta, s.beta, s.E_c),
+        h_prev if squeeze else 0.0, dt if squeeze else 0.0, squeeze, alpha, ring_film.N_GRID,
+        ASPERITY_NODES)
+
+
+def carried(profile, h0, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_prev=None, dt=None,
+            alpha=0.0):
+    """Film and asperity loads [N/m] at the minimum film h0, and the film (None without
+    one): what :func:`contact` balances against the load (its arguments), at a given h0."""
+    P = _parameters(profile, 0.0, U_down, mu, p_top, p_bottom, h_in, s, h_prev, dt, alpha)
+    W_h, W_a, film = contact_kernel.carried(P, h0)
+    return W_h, W_a, (ring_film.FilmSolution(*film[1:]) if film[0] >= 0 else None)

@@ -25,9 +25,9 @@ B. *Scraping* (every arrangement): ring dynamics with the arrangement's gaps and
    both tracks give together in the periodic state (the tracks share nothing, and the
    rings move as they do there): top ring up-scraping (LOC) and the oil put onto the
    second land.
-C. *Oil transport* (only where that supply exceeds a threshold, seed 000: 1 g/h, and gas
-   flows back through the top ring gap at some time in the cycle, without which it
-   carries no oil up: seed 000 §4.3, the gas engine): the
+C. *Oil transport* (only where that supply reaches a threshold, seed 000: 1 g/h (0: every
+   arrangement), and gas flows back through the top ring gap at some time in the cycle,
+   without which it carries no oil up: seed 000 §4.3, the gas engine): the
    second land driven by the recorded gas flows and this arrangement's supply and ring
    lift, in its periodic state: after one cycle the unit solves for it (its ``settle``
    input, as ``simulate --equilibrium``; the land fills over thousands of cycles, issue
@@ -285,7 +285,7 @@ def arrangement(sc, settings: Settings, arr, base: dict, paths, opener=None, log
     reverse_oil = None
     # the land gives oil up through the top ring gap only with gas flowing back through
     # it (seed 000 §4.3: none where the gas always flows down), so stage C runs only then
-    if out["to_land2"] > settings.threshold and base.get("reverse_gap1", True):
+    if out["to_land2"] >= settings.threshold and base.get("reverse_gap1", True):
         grid = {"nx": settings.transport_cells} if settings.transport_cells else {}
         sub = _with(sc.subsystem(TRANSPORT, step_deg=settings.transport_step_deg), "OilTransport",
                     {"phi_gap1": arr.phi1, "phi_gap2": arr.phi2, "phi_supply": arr.phi3, **grid})

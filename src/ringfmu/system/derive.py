@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..physics import oil as oil_props
-from .description import (T_COLD, Description, hot_end_gap, liner_at_rings,
+from .description import (T_COLD, Description, hot_end_gap, land_pitch, liner_at_rings,
                           liner_temperature, ring_centre)
 from .values import ScenarioError
 
@@ -56,7 +56,7 @@ def ring_dynamics(d: Description) -> dict:
                   f"pretwist{i}": ring["pretwist"], f"phi_gap{i}": d["gaps"][f"ring{i}"],
                   # the film's load acts near the barrel minimum (symmetric parabolic face)
                   f"load_offset{i}": ring.get("face_offset", 0.0),
-                  **({f"face_radius{i}": ring["face_radius"]} if i < 3 else {}),
+                  **({f"face_radius{i}": ring["face_radius"]} if i < 3 else {"land_pitch3": land_pitch(d)}),
                   f"free_gap{i}": ring["free_gap"] or 0.0})
         if ring["tangential_force"] is not None:
             p[f"tangential_force{i}"] = ring["tangential_force"]
@@ -70,6 +70,7 @@ def ring_liner_lubrication(d: Description) -> dict:
     p = {"bore": d["engine"]["bore"], "stroke": d["engine"]["stroke"], **_oil(d),
          "T_liner_top": d["liner"]["T_top"], "T_liner_bottom": d["liner"]["T_bottom"],
          "ocr_land_width": d["ring3"]["land_width"], "ocr_land_radius": d["ring3"]["land_radius"],
+         "ocr_land_pitch": land_pitch(d),
          # the streak behind the oil ring is as wide as its gap is open, and runs at it
          "streak_width": hot_end_gap(d, 3), "phi_gap3": d["gaps"]["ring3"]}
     for i in (1, 2, 3):

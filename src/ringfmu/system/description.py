@@ -16,7 +16,8 @@ dimensional value is written with its unit, "95.4 mm"):
   the gap's flow passage) [m], tangential_force [N] or free_gap [m], youngs_modulus [Pa],
   density [kg/m3], thermal_expansion [1/K], pretwist [rad]; rings 1-2 the running face:
   face_width, face_radius (barrel), face_offset (barrel minimum below the face centre)
-  [m]; ring 3 its two lands: land_width, land_radius [m]
+  [m]; ring 3 its two lands: land_width, land_radius, land_pitch (between their centres;
+  default height - land_width, the lands flush with the ring's flanks) [m]
 * ``[groove1..3]``  width (axial), depth (radial, below the land) [m]
 * ``[land1..3]``  height, clearance (radial, to the liner), chamfer [m], temperature [K];
   land 1 is the top (crown) land, land i sits above groove i
@@ -65,7 +66,8 @@ _RING = {
 }
 _FACE = {"face_width": Key("m", **_L), "face_radius": Key("m", lo=1e-4, hi=10.0),
          "face_offset": Key("m", 0.0, lo=-0.01, hi=0.01)}
-_OCR = {"land_width": Key("m", **_L), "land_radius": Key("m", 0.02, lo=1e-4, hi=10.0)}
+_OCR = {"land_width": Key("m", **_L), "land_radius": Key("m", 0.02, lo=1e-4, hi=10.0),
+        "land_pitch": Key("m", OPTIONAL, **_L)}
 _LAND = {"height": Key("m", **_L), "clearance": Key("m", **_L), "chamfer": Key("m", **_L),
          "temperature": Key("K", **_T)}
 
@@ -219,6 +221,10 @@ def contradictions(d: Description) -> list[str]:
     if not 2.0 * ocr["land_width"] < ocr["height"]:
         out.append(f"[ring3] two lands of land_width = {_mm(ocr['land_width'])} do not fit its "
                    f"height = {_mm(ocr['height'])}")
+    elif not ocr["land_width"] < land_pitch(d) <= ocr["height"] - ocr["land_width"]:
+        out.append(f"[ring3] land_pitch = {_mm(land_pitch(d))} must exceed land_width = "
+                   f"{_mm(ocr['land_width'])} and keep both lands on the ring: at most height - "
+                   f"land_width = {_mm(ocr['height'] - ocr['land_width'])}")
     belt = ring_belt_height(d)
     ch = d["piston"]["compression_height"]
     if ch is not None and not belt < ch:
@@ -237,6 +243,14 @@ def contradictions(d: Description) -> list[str]:
 
 
 # --- geometry every unit shares (z downward from the top ring's upper flank, DESIGN.md) ---
+
+
+def land_pitch(d: Description) -> float:
+    """Axial distance between the oil control ring's land centres [m]: as stated, else the
+    lands flush with its flanks, where a twin-land ring's section has them."""
+    ocr = d["ring3"]
+    return ocr["land_pitch"] if ocr["land_pitch"] is not None else ocr["height"] - ocr["land_width"]
+
 
 def ring_belt_height(d: Description) -> float:
     return sum(d[f"land{i}"]["height"] + d[f"groove{i}"]["width"] for i in (1, 2, 3))

@@ -22,14 +22,17 @@ CONNECTIONS = (
     ("CrankKinematics", "x_p", "RingLinerLubrication", "x_p"),
     ("CrankKinematics", "v_p", "RingLinerLubrication", "v_p"),
     *((("RingDynamics", f"F_radial{i}", "RingLinerLubrication", f"F_radial{i}") for i in (1, 2, 3))),
-    *((("RingDynamics", f"twist{i}", "RingLinerLubrication", f"twist{i}") for i in (1, 2))),
+    *((("RingDynamics", f"twist{i}", "RingLinerLubrication", f"twist{i}") for i in (1, 2, 3))),
     *((("GasNetwork", f"p_{side}{i}", "RingLinerLubrication", f"p_{side}{i}")
        for i in (1, 2, 3) for side in ("above", "below"))),
     *((("RingDynamics", f"{q}_ocr{i}", "RingLinerLubrication", f"{q}_ocr{i}") for i in (1, 2)
        for q in ("q", "clearance", "open", "flex"))),
     # friction, and where the face load acts, go back to the ring dynamics one step later
     *((("RingLinerLubrication", f"F_fric{i}", "RingDynamics", f"F_fric{i}") for i in (1, 2, 3))),
-    *((("RingLinerLubrication", f"load_shift{i}", "RingDynamics", f"load_shift{i}") for i in (1, 2))),
+    *((("RingLinerLubrication", f"load_shift{i}", "RingDynamics", f"load_shift{i}") for i in (1, 2, 3))),
+    # the oil control ring's two lands: the twist their films balance at, and how stiffly
+    *((("RingLinerLubrication", q, "RingDynamics", q) for q in (
+        "twist_neutral3", "twist_stiffness_above3", "twist_stiffness_below3"))),
     # the second land: gas from the network, oil the top ring scrapes down onto it
     *((("GasNetwork", q, "OilTransport", q) for q in (
         "mdot_gap1", "mdot_gap2", "mdot_lower1", "mdot_upper2", "p_crown", "p_land2", "T_gas_land2"))),

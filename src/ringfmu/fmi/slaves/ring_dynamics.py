@@ -72,7 +72,11 @@ def _ring_params():
                       display_unit="mm", min=-0.01, max=0.01),
             *((parameter(f"face_radius{i}", 0.18, "m", f"Barrel radius of ring {i}'s face: a twist "
                          f"turns its minimum, and the face load, R theta up", display_unit="mm",
-                         min=1e-3, max=100.0),) if i < 3 else ()),
+                         min=1e-3, max=100.0),) if i < 3 else
+              (parameter("land_pitch3", 2.7e-3, "m", "Axial distance between the centres of the "
+                         "oil control ring's two lands: its films' twist moment is at most the "
+                         "face load on one land, F_radial3 land_pitch3 / 2", display_unit="mm",
+                         min=0.0, max=0.03),)),
             parameter(f"phi_gap{i}", _GAPS_DEG[i - 1], "deg", f"Gap position of ring {i} from "
                       f"the thrust side", min=0.0, max=360.0),
         ]
@@ -105,12 +109,21 @@ def _io():
                        display_unit="bar", min=1.0, max=1e9),
                 input_(f"F_fric{i}", 0.0, "N/m", f"Ring-liner friction on ring {i}, + toward the "
                        f"crankcase", min=-1e5, max=1e5)]
-        if i < 3:
-            ins.append(input_(f"load_shift{i}", 0.0, "m", f"Where the face load of ring {i} acts, "
-                              f"from its barrel minimum (load_offset{i}, turned R twist up), + toward the crankcase "
-                              f"(RingLinerLubrication; 0: at the minimum)", display_unit="mm",
-                              min=-0.01, max=0.01))
-        loads = pres + ("a_p", f"F_fric{i}") + ((f"load_shift{i}",) if i < 3 else ())
+        ins.append(input_(f"load_shift{i}", 0.0, "m", f"Where the face load of ring {i} acts, "
+                          + (f"from its barrel minimum (load_offset{i}, turned R twist up)" if i < 3 else
+                             "at its neutral twist (twist_neutral3), from load_offset3")
+                          + ", + toward the crankcase (RingLinerLubrication; 0: at the minimum)",
+                          display_unit="mm", min=-0.01, max=0.01))
+        twin = ("twist_neutral3", "twist_stiffness_above3", "twist_stiffness_below3") if i == 3 else ()
+        if twin:
+            ins += [input_("twist_neutral3", 0.0, "rad", "Twist at which the oil control ring's "
+                           "two lands carry half the face load each (RingLinerLubrication)",
+                           display_unit="deg", min=-0.1, max=0.1),
+                    *(input_(f"twist_stiffness_{side}3", 0.0, "N", f"Moment of the two lands' films "
+                             f"per radian of twist {side} twist_neutral3 [N m/m per rad] "
+                             f"(RingLinerLubrication; 0: none)", min=0.0, max=1e12)
+                      for side in ("above", "below"))]
+        loads = pres + ("a_p", f"F_fric{i}", f"load_shift{i}") + twin
         outs += [
             output(f"lift{i}", "m", f"Axial lift of ring {i}'s centroid from its lower flank "
                    f"(a twisted ring seats on an edge)", display_unit="um", depends=loads),
@@ -218,6 +231,7 @@ class RingDynamics(RingSlave):
             density=getattr(self, f"density{i}"), youngs_modulus=E, tangential_force=ft,
             pretwist=getattr(self, f"pretwist{i}"), face_offset=getattr(self, f"load_offset{i}"),
             face_radius=getattr(self, f"face_radius{i}", 0.0),
+            land_pitch=getattr(self, f"land_pitch{i}", 0.0),
             flank_viscosity=self.flank_viscosity, flank_roughness=self.flank_roughness,
             flank_oil=self.flank_oil, flank_wetted=self.flank_wetted)
 
@@ -245,7 +259,8 @@ class RingDynamics(RingSlave):
     def _loads(self, i):
         return ra.Loads(getattr(self, f"p_above{i}"), getattr(self, f"p_below{i}"),
                         getattr(self, f"p_behind{i}"), self.a_p, getattr(self, f"F_fric{i}"),
-                        getattr(self, f"load_shift{i}", 0.0))
+                        getattr(self, f"load_shift{i}"), getattr(self, f"twist_neutral{i}", 0.0),
+                        tuple(getattr(self, f"twist_stiffness_{side}{i}", 0.0) for side in ("above", "below")))
 
     def step(self, t, h):
         new = []

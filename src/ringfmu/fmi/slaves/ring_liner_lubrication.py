@@ -18,7 +18,7 @@ import math
 
 import numpy as np
 
-from ...physics import liner_oil, ring_film, ring_liner
+from ...physics import liner_oil, ring_film, ring_liner, twin_land
 from ..interface import FmiError, input_, output, parameter
 from ..slave import RingSlave
 from .crank_kinematics import BORE
@@ -53,6 +53,11 @@ def _params():
                   display_unit="mm", min=1e-5, max=5e-3),
         parameter("ocr_land_radius", 0.02, "m", "Barrel radius of the oil-control-ring lands",
                   display_unit="mm", min=1e-4, max=100.0),
+        parameter("ocr_land_pitch", 2.7e-3, "m", "Axial distance between the centres of the oil "
+                  "control ring's two lands (one rigid body: a twist brings the upper land "
+                  "nearer the liner by ocr_land_pitch twist / 2 and the lower one further off; "
+                  "twist_neutral3, twist_stiffness_above3/_below3)",
+                  display_unit="mm", min=1e-5, max=0.03),
         parameter("sigma", 0.224e-6, "m", "Composite rms roughness (seed 004 Table 4)",
                   display_unit="um", min=1e-9, max=1e-5),
         parameter("eta", 1.114e12, "1/m2", "Asperity summit density", min=1e6, max=1e16),
@@ -90,6 +95,10 @@ def _io():
            *(input_(f"twist{i}", 0.0, "rad", f"Twist of ring {i}, + inner edge up (RingDynamics): "
                     f"turns its barrel's minimum R twist up", display_unit="deg", min=-0.1, max=0.1)
              for i in (1, 2)),
+           input_("twist3", 0.0, "rad", "Twist of the oil control ring, + inner edge up "
+                  "(RingDynamics): turns its lands' barrel minima R twist3 up (their films are "
+                  "solved at the neutral twist, twist_neutral3, which a film stiffness S / K of "
+                  "5-50 holds the ring near)", display_unit="deg", min=-0.1, max=0.1),
            input_("tilt", 0.0, "rad", "Piston tilt about its pin, + turns the crown toward the "
                   "thrust side (PistonSecondaryMotion): where the streak runs the groove flanks, "
                   "and the rings seated on them, turn by tilt cos(phi_gap3); on the thrust and "
@@ -136,6 +145,16 @@ def _io():
                      output(f"F_fric_{side}{i}", "N/m", f"Friction on ring {i} at phi = {phi} deg, "
                             f"+ toward the crankcase (as h_min_{side}{i})")]
     outs += [
+        output("load_shift3", "m", "Where the oil control ring's two lands' films and asperities "
+               "press at its neutral twist (each land half the load), from its centroid, + toward "
+               "the crankcase (seed 002 Eq. 7)", display_unit="mm"),
+        output("twist_neutral3", "rad", "Twist of the oil control ring at which its two lands "
+               "carry half the face load each (base track; twist3 until the lands first carry "
+               "load)", display_unit="deg"),
+        *(output(f"twist_stiffness_{side}3", "N", f"Moment of the oil control ring's lands' films "
+                 f"per radian of twist {side} twist_neutral3, per unit circumference "
+                 f"(a secant: 5 % of the load moved between the lands) [N m/m per rad]")
+          for side in ("above", "below")),
         output("mdot_up_scrape1", "kg/s", "Top ring up-scraping (LOC)", display_unit="g/h"),
         output("mdot_down_scrape1", "kg/s", "Top ring down-scraping (oil to the second land)",
                display_unit="g/h"),
@@ -188,6 +207,10 @@ class RingLinerLubrication(RingSlave):
                 problems.append(f"face_offset{i} = {e:g} m puts the barrel minimum off the face: the "
                                 f"profile would not meet the film there; valid range |face_offset{i}| < "
                                 f"face_width{i} / 2 = {0.5 * b:g} m")
+        if not self.ocr_land_pitch > self.ocr_land_width:
+            problems.append(f"ocr_land_pitch = {self.ocr_land_pitch:g} m puts the oil control ring's "
+                            f"lands of ocr_land_width = {self.ocr_land_width:g} m over each other; "
+                            f"valid range ocr_land_pitch > ocr_land_width")
         if not self.z_ring1 < self.z_ring2 < self.z_ring3:
             problems.append(f"z_ring1 < z_ring2 < z_ring3 is required; got {self.z_ring1:g}, "
                             f"{self.z_ring2:g}, {self.z_ring3:g} m")
@@ -201,7 +224,7 @@ class RingLinerLubrication(RingSlave):
         land = ring_film.FaceProfile(self.ocr_land_width, 0.5 / self.ocr_land_radius, 0.0)
         self.rings = (liner_oil.RingFaces(self.z_ring1, (faces[0],)),
                       liner_oil.RingFaces(self.z_ring2, (faces[1],)),
-                      liner_oil.RingFaces(self.z_ring3, (land, land)))
+                      liner_oil.RingFaces(self.z_ring3, (land, land), self.ocr_land_pitch))
         self.surfaces = ring_liner.Surfaces(self.sigma, self.eta, self.beta, self.E_composite, self.zeta)
         z_max = self.z_ring3 + 1.05 * self.stroke + 2e-3
         n = int(self.n_liner_nodes)
@@ -219,7 +242,7 @@ class RingLinerLubrication(RingSlave):
         self._widths = np.array([w if t in self._tracks else 0.0
                                  for t, w in enumerate(self.liner.track_widths)])
         self._x, self._v = self.x_p, self.v_p
-        self._results = None
+        self._base, self._results = self.rings, None
         self._rates = np.zeros(4)
         self._to_land2 = self._to_land2_streak = self._to_crown = 0.0
         self._to_land3 = self._to_land3_streak = 0.0
@@ -274,21 +297,24 @@ class RingLinerLubrication(RingSlave):
         face's upper edge comes closer to the liner), tau the piston's tilt at phi [deg]
         (None: all round, no tilt): a barrel of radius R turned by an angle has its
         minimum R times it nearer its upper edge (seed 002 §3.4: the twist shapes the
-        gap).  None when nothing turns them."""
-        if tau == 0.0 and self.twist1 == 0.0 and self.twist2 == 0.0:
+        gap); the oil control ring's lands so, and twisted as one body (RingFaces.twist).
+        None when nothing turns them."""
+        if tau == 0.0 and self.twist1 == 0.0 and self.twist2 == 0.0 and self.twist3 == 0.0:
             return None
-        out = list(self.rings)
-        for i in (1, 2):
-            face = self.rings[i - 1].lands[0]
-            offset = face.offset - getattr(self, f"face_radius{i}") * (tau + getattr(self, f"twist{i}"))
-            if abs(offset) >= 0.5 * face.width:
+        out = []
+        for i, ring in enumerate(self.rings, start=1):
+            angle = tau + getattr(self, f"twist{i}")
+            R = getattr(self, f"face_radius{i}") if i < 3 else self.ocr_land_radius
+            lands = tuple(dataclasses.replace(f, offset=f.offset - R * angle) for f in ring.lands)
+            face = lands[0]
+            if abs(face.offset) >= 0.5 * face.width:
                 where = "" if phi is None else f" at phi = {phi:g} deg"
                 raise FmiError(f"twist{i} = {getattr(self, f'twist{i}'):g} rad and tilt = {self.tilt:g} rad "
-                               f"turn ring {i}'s barrel minimum off its face{where} (offset {offset:g} m, "
-                               f"face_width{i} / 2 = {0.5 * face.width:g} m): its edge would carry "
+                               f"turn ring {i}'s barrel minimum off its face{where} (offset {face.offset:g} m, "
+                               f"width / 2 = {0.5 * face.width:g} m): its edge would carry "
                                f"the load, which the barrel face does not describe; valid |twist{i} + "
-                               f"tilt cos(phi)| < {(0.5 * face.width - abs(face.offset)) / getattr(self, f'face_radius{i}'):g} rad")
-            out[i - 1] = dataclasses.replace(self.rings[i - 1], lands=(dataclasses.replace(face, offset=offset),))
+                               f"tilt cos(phi)| < {(0.5 * face.width - abs(ring.lands[0].offset)) / R:g} rad")
+            out.append(dataclasses.replace(ring, lands=lands))
         return tuple(out)
 
     def _sliding_speed(self) -> float:
@@ -303,10 +329,27 @@ class RingLinerLubrication(RingSlave):
         return 0.5 * (self._v + self.v_p)
 
     def _contact(self, track, i):
-        """Ring i's first face contact on the track in the last step, or None."""
+        """Ring i's contact on the track in the last step, or None: the oil control ring's
+        two lands as one (their loads, friction and power summed, the thinner film)."""
         if not self._results or not self._results[track][i - 1].contacts:
             return None
-        return self._results[track][i - 1].contacts[0]
+        cs = self._results[track][i - 1].contacts
+        if len(cs) == 1:
+            return cs[0]
+        return ring_liner.Contact(min(c.h0 for c in cs), sum(c.W_h for c in cs), sum(c.W_a for c in cs),
+                                  sum(c.friction for c in cs), sum(c.power for c in cs), None)
+
+    def _twin_outputs(self):
+        """load_shift3, twist_neutral3, twist_stiffness_above3 and _below3 (liner_oil: the base track's
+        neutral twist of the sliding direction last stepped)."""
+        cs = self._results[0][2].contacts if self._results else []
+        lead = 0 if self.film.direction[2] < 0 else 1  # going up the top land leads
+        neutral = self.film.neutral.get((0, 2, lead))
+        # at the neutral twist each land carries half: the lever is their own centres' mean
+        self.load_shift3 = float(sum(c.centre for c in cs) / len(cs)) if len(cs) == 2 else 0.0
+        self.twist_neutral3 = float(neutral.twist) if neutral else float(self.twist3)
+        self.twist_stiffness_above3, self.twist_stiffness_below3 = (
+            float(v) for v in twin_land.moment_stiffness(neutral))
 
     def compute_outputs(self):
         rho, widths = self.oil.rho0, self._widths
@@ -321,13 +364,14 @@ class RingLinerLubrication(RingSlave):
             setattr(self, f"h_min_streak{i}", float(c.h0) if c else 0.0)
             c = self._contact(0, i)
             # from the turned barrel's minimum (RingDynamics turns the lever by R twist itself)
-            faces = getattr(self, "_base", self.rings)
+            faces = self._base
             setattr(self, f"load_shift{i}", float(c.centre - faces[i - 1].lands[0].offset) if c else 0.0)
             probes = self._results[0][i - 1].probes if self._results else ()
             for k, side in enumerate(("thrust", "anti")):  # untilted: the base track's
                 p = probes[k] if probes else c
                 setattr(self, f"h_min_{side}{i}", float(p.h0) if p else 0.0)
                 setattr(self, f"F_fric_{side}{i}", float(p.friction) if p else 0.0)
+        self._twin_outputs()
         (self.mdot_up_scrape1, self.mdot_down_scrape1, self.mdot_up_scrape2,
          self.mdot_down_scrape2) = (float(r) for r in self._rates)
         self.mdot_to_land2, self.mdot_to_land2_streak = self._to_land2, self._to_land2_streak
