@@ -1,5 +1,7 @@
 """The land's periodic state by pseudo-transient continuation (physics.land_settle)
 against brute-force replay of the same cycle."""
+from dataclasses import replace
+
 import numpy as np
 import scipy.sparse as sp
 import pytest
@@ -114,3 +116,15 @@ def test_a_cell_without_slope_bounds_its_own_step_not_the_land_s():
     assert after[7] == pytest.approx(scale)  # R tau = 1e-4 m, bounded to 1 um
     others = np.arange(n) != 7
     np.testing.assert_allclose(after[others], h[others] + linear[others], rtol=1e-12)
+
+
+def test_a_land_supplied_next_to_nothing_settles_at_next_to_nothing():
+    """A gap arrangement that lets 1e-22 m^3/s by (round-off of a supply that is none): the
+    land holds no oil to speak of, and the settle says so instead of failing on the
+    round-off's own relative change."""
+    drives = [replace(d, supply=1e-22) for d in _cycle_drives()]
+    state, report = land_settle.settle(LAND, land_oil.initial_state(LAND, 0.0), drives, DT)
+    assert report.converged
+    # what is left of the averaged model's start film: under a microgram, where a supplied
+    # land holds 0.1-10 mg
+    assert float(state.h.sum()) * LAND.dx * LAND.dy < 1e-15

@@ -59,6 +59,11 @@ RELAX = 2
 SPILL = 10.0
 #: a step changes no cell by more than its film plus this share of the channel depth
 STEP_SCALE = 0.01
+#: oil no balance is kept to [m^3]: a femtolitre, some 1e-15 kg, 5e-8 g/h at 1500 rpm if
+#: it came every cycle.  A land supplied less than this (a gap arrangement whose rings
+#: let next to nothing by) repeats as soon as its change is below it: its round-off is
+#: no measure of how far from periodic it is
+NOTHING = 1e-18
 
 
 def _f(b):
@@ -242,8 +247,8 @@ def settle(land, state, drives, dt, tol=1e-3, max_iterations=400):
         n_cycles += RELAX
         R = state.h - before.h
         film, size = float(state.h.sum()), float(np.abs(R).sum())
-        imbalance = abs(float(R.sum())) * area / supplied if supplied > 0 else 0.0
-        repeat = size / film if film > 0 else 0.0
+        imbalance = abs(float(R.sum())) * area / max(supplied, NOTHING)
+        repeat = size / max(film, NOTHING / area)
         if imbalance <= tol and repeat <= tol or it == max_iterations:
             break
         if best is not None and size > GROWTH * best[1]:

@@ -379,7 +379,8 @@ def _neutral(faces, load, met_by, last, order, h_first, U_down, films):
     film the trailing one's); ``last``'s where one carried nothing (its film says nothing
     of where the ring sits).  The stiffnesses are ``last``'s while the sliding speed, the
     load and the inlet film are within twin_land.SAME of its (the twist changes little
-    mid-stroke), else two secants: the leading land's film moved by twin_land.EPS toward
+    mid-stroke) and near the dead centres (where a squeeze film would resist by the
+    host's step), else two secants: the leading land's film moved by twin_land.EPS toward
     the liner or away (the load that takes is its film's, no root to solve), and the
     trailing land solved for the rest of the ring's load on the film the leading one then
     leaves.  ``films``: :func:`_twin_films`."""
@@ -388,6 +389,9 @@ def _neutral(faces, load, met_by, last, order, h_first, U_down, films):
     h = {m: met_by[m].h0 for m in (0, 1)}
     theta = twin_land.geometric_twist((h[0], h[1]), faces.pitch)
     point = (U_down, load, h_first)
+    if abs(U_down) < ring_liner.U_SQUEEZE:  # the squeeze film's resistance is the step's
+        # (h - h_prev) / dt, not the quasi-static twist's: the last stroke's secants
+        return twin_land.Neutral(theta, 0.0, 0.0) if last is None else dataclasses.replace(last, twist=theta)
     if last is not None and twin_land.near(point, last.point):
         return dataclasses.replace(last, twist=theta)
     solve, at = films
