@@ -1,4 +1,5 @@
-"""The `ringfmu` command line: build, validate, simulate, sweep, train-flowfield."""
+"""The `ringfmu` command line: build, validate, simulate, sweep, lifetime, check-physics,
+train-flowfield."""
 from __future__ import annotations
 
 import argparse

@@ -206,3 +206,16 @@ def test_throw_off_takes_a_thick_film_near_tdc_and_more_of_it_at_higher_speed():
     assert 0.0 < slow < fast < 1.0
     for at in (at_slow, at_fast):  # after a TDC (0 or 360 deg), while the piston decelerates
         assert np.all(at % 360.0 < 90.0)
+
+
+def test_where_the_mixing_stalls_the_plain_cycles_settle(monkeypatch):
+    """A mixing that makes no progress (it hands back the last iterate, as its
+    extrapolations do where the map is not smooth: a film that dries and wets each
+    cycle) gives way to the plain cycles after STALL cycles without a new least change;
+    the state they reach repeats and balances the supply as the test above asks."""
+    land = _land()
+    drives, dts = _engine_cycle(land, supply=2e-2 / 3600)
+    monkeypatch.setattr(crown_settle.anderson, "mix", lambda xs, gs: xs[-1])
+    monkeypatch.setattr(crown_settle, "STALL", 20)
+    report = crown_settle.settle(land, cl.initial_state(land), drives, dts, 1e-6)
+    assert report.converged and report.cycles > 20, report

@@ -5,7 +5,8 @@ cycle moves it up and down the land.  The periodic state is the fixed point of t
 cycle map (one cycle of :func:`.crown_land.run` over the recorded drives), reached by
 exact cycles, compiled as one call each, accelerated by Anderson mixing of the last few
 cycle maps (:mod:`.anderson`): a mixed state with a
-negative mass is dropped for the plain cycle's.  The answer is a fixed point of the exact map, which conserves mass to
+negative mass is dropped for the plain cycle's, and where the mixing stalls (STALL
+cycles without a new least change) the plain cycles take over.  The answer is a fixed point of the exact map, which conserves mass to
 round-off, so the periodic state's rates balance the supply as in a stepped run.
 """
 from __future__ import annotations
@@ -18,6 +19,11 @@ from . import anderson
 from . import crown_land as cl
 
 MAX_CYCLES = 20000
+#: cycles without a new least change after which the plain cycles take over from the
+#: mixing: where the map is not smooth (a film that dries and wets again each cycle)
+#: the mixing's extrapolations stall, and the plain cycles of a land that empties each
+#: cycle repeat at once
+STALL = 200
 #: cycle maps Anderson's mixing combines
 DEPTH = 5
 
@@ -55,7 +61,7 @@ def settle(land: cl.CrownLand, state: cl.CrownState, drives, dts, tol: float,
     supplied = float(sum(d.supply * dt for d, dt in zip(drives, dts))) / land.circumference
     x = _vector(state, dy)
     xs, gs = [], []  # iterates and their cycle maps
-    change = np.inf
+    change, least, since = np.inf, np.inf, 0
     for cycle in range(1, max_cycles + 1):
         g = _vector(cl.run(land, _state(x, state, dy), rows), dy)
         f = g - x
@@ -63,9 +69,10 @@ def settle(land: cl.CrownLand, state: cl.CrownState, drives, dts, tol: float,
         change = max(net, float(np.abs(f).sum()) / max(supplied, float(x.sum()), 1e-300))
         if change <= tol:
             return SettleReport(_state(g, state, dy), cycle, True, change)
+        least, since = (change, cycle) if change < least else (least, since)
         xs.append(x), gs.append(g)
         xs, gs = xs[-DEPTH - 1:], gs[-DEPTH - 1:]
-        x = anderson.mix(xs, gs)
+        x = anderson.mix(xs, gs) if cycle - since < STALL else None
         if x is None or np.any(x < 0.0):
             x = g
     return SettleReport(_state(x, state, dy), max_cycles, False, change)
