@@ -4,10 +4,10 @@ The film on the crown land fills over many cycles (its oil's residence time), wh
 cycle moves it up and down the land.  The periodic state is the fixed point of the exact
 cycle map (one cycle of :func:`.crown_land.run` over the recorded drives), reached by
 exact cycles, compiled as one call each, accelerated by Anderson mixing of the last few
-cycle maps (:mod:`.anderson`): a mixed state with a
-negative mass is dropped for the plain cycle's, and where the mixing stalls (STALL
-cycles without a new least change) the plain cycles take over.  The answer is a fixed point of the exact map, which conserves mass to
-round-off, so the periodic state's rates balance the supply as in a stepped run.
+cycle maps (:mod:`.anderson`): a mixed state with a negative mass is dropped for the
+plain cycle's, and where the mixing stalls (STALL cycles without a new least change) the
+plain cycles take over.  The answer is a fixed point of the exact map, which conserves
+mass to round-off, so the periodic state's rates balance the supply as in a stepped run.
 """
 from __future__ import annotations
 

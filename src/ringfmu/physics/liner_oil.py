@@ -339,13 +339,13 @@ def step(liner: Liner, rings, state: LinerState, surfaces: ring_liner.Surfaces,
                     probes = tuple(_probe(faces_k[i].lands[0], load, U_down, mu, p_above[i],
                                           p_below[i], h_in, surfaces, last_h0, (t, i, j, "probe", k),
                                           dt, oil.alpha0) for k, faces_k in enumerate(probe_rings))
-                h_in = _left(c, h_in)
+                h_in = _left_of(c.film, h_in)
             if twin:  # the neutral twist per sliding direction: the leading land shapes it
-                side = (t, i, lands[0])
-                neutral[side] = _neutral(faces, total, met_by, neutral.get(side), tuple(lands), h_first,
-                                         U_down, _twin_films(faces, tuple(lands), U_down, mu,
-                                                             p_above[i], p_below[i], surfaces,
-                                                             oil.alpha0, dt, last_h0, (t, i)))
+                side, met = (t, i, lands[0]), tuple(lands)  # the lands in the order met
+                neutral[side] = _neutral(faces, total, met_by, neutral.get(side), met, h_first,
+                                         U_down, _twin_films(faces, met, U_down, mu, p_above[i],
+                                                             p_below[i], surfaces, oil.alpha0, dt,
+                                                             last_h0, (t, i)))
             # the part under the gap keeps what came in; the faced part what the face left
             h_left = open_ * available / L + (1.0 - open_) * h_in
             if streak_gap and moving < 0:  # going up it lays the streak, from crankcase oil
@@ -420,10 +420,6 @@ def _left_of(film, h_in):
     more oil back under it than the sliding brings, film.h_left < 0: it leaves the liner
     dry)."""
     return min(max(film.h_left, 0.0) if film else h_in, h_in)
-
-
-def _left(c, h_in):
-    return _left_of(c.film, h_in)
 
 
 def _twin_films(faces, order, U_down, mu, p_top, p_bottom, surfaces, alpha, dt, memory, key):

@@ -142,7 +142,7 @@ def contact(profile, load, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_max
         raise ValueError(f"face load = {load:g} N/m is carried with more than {h_max:g} m of film")
     if status == contact_kernel.OVERLOAD:
         raise ValueError(f"face load = {load:g} N/m exceeds what asperities carry at 0.05 sigma")
-    film = ring_film.FilmSolution(*film[1:]) if film[0] >= 0 else None
+    film = _film(film)
     sign = 1.0 if U_down > 0 else -1.0 if U_down < 0 else 0.0
     friction = (film.F if film else 0.0) + sign * s.zeta * W_a
     return Contact(h0, W_h, W_a, friction, abs(friction * U_down), film,
@@ -165,4 +165,9 @@ def carried(profile, h0, U_down, mu, p_top, p_bottom, h_in, s: Surfaces, h_prev=
     one): what :func:`contact` balances against the load (its arguments), at a given h0."""
     P = _parameters(profile, 0.0, U_down, mu, p_top, p_bottom, h_in, s, h_prev, dt, alpha)
     W_h, W_a, film = contact_kernel.carried(P, h0)
-    return W_h, W_a, (ring_film.FilmSolution(*film[1:]) if film[0] >= 0 else None)
+    return W_h, W_a, _film(film)
+
+
+def _film(parts):
+    """The kernel's film tuple as a FilmSolution; None where it has none (first entry < 0)."""
+    return ring_film.FilmSolution(*parts[1:]) if parts[0] >= 0 else None

@@ -17,9 +17,9 @@ centres' (RingLinerLubrication's load_shift3).  A twist theta off it moves dW = 
 and solves the twist implicitly (a moment lagged one step behind a twist it turns by
 S / K ~ 5 to 50 would not settle), capped where one land carries the whole load.  The
 liner's film is the lands' at theta_f: the load moved by the twist that is left, |theta -
-theta_f| S / p, is not in it (in the seed 002 engine at most 0.12' of twist, some 60 N/m
-of the 770 N/m each land carries, at the top of the stroke where the ring tips off its
-flank).
+theta_f| S / p, is not in it (in the seed 002 engine at most 0.13' of twist, some 65 N/m
+of the 770 N/m each land carries, where the groove reaction passes zero and the ring
+tips off its flank).
 
 S is a secant of the pair itself: the leading land's film moved by EPS, toward the
 liner or away (the load that takes is its film's), and the trailing land solved again

@@ -153,7 +153,7 @@ def _io():
                "load)", display_unit="deg"),
         *(output(f"twist_stiffness_{side}3", "N", f"Moment of the oil control ring's lands' films "
                  f"per radian of twist {side} twist_neutral3, per unit circumference "
-                 f"(a secant: 5 % of the load moved between the lands) [N m/m per rad]")
+                 f"(a secant of the pair: the leading land's film moved 2 %) [N m/m per rad]")
           for side in ("above", "below")),
         output("mdot_up_scrape1", "kg/s", "Top ring up-scraping (LOC)", display_unit="g/h"),
         output("mdot_down_scrape1", "kg/s", "Top ring down-scraping (oil to the second land)",
@@ -297,8 +297,8 @@ class RingLinerLubrication(RingSlave):
         face's upper edge comes closer to the liner), tau the piston's tilt at phi [deg]
         (None: all round, no tilt): a barrel of radius R turned by an angle has its
         minimum R times it nearer its upper edge (seed 002 §3.4: the twist shapes the
-        gap); the oil control ring's lands so, and twisted as one body (RingFaces.twist).
-        None when nothing turns them."""
+        gap); the oil control ring's lands so, each by R = ocr_land_radius.  None when
+        nothing turns them."""
         if tau == 0.0 and self.twist1 == 0.0 and self.twist2 == 0.0 and self.twist3 == 0.0:
             return None
         out = []
